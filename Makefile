@@ -1,0 +1,49 @@
+# sailbot workspace. `make setup` builds .venv; `make test` runs ruff and the whole test suite.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PIP := $(VENV)/bin/pip
+PACKAGES := sail_msgs_py sail_sim sail_pilot sail_drivers sail_bringup
+STAMP := $(VENV)/.sailbot-setup
+SETUP_INPUTS := requirements.txt constraints.txt $(foreach p,$(PACKAGES),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/package.xml)
+PYTEST_ARGS ?=
+JOBS ?= 2
+
+.PHONY: setup test lint unit run doctor bench freeze clean
+
+setup: $(STAMP)
+
+$(STAMP): $(SETUP_INPUTS)
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PIP) install --quiet --disable-pip-version-check -r requirements.txt -c constraints.txt
+	$(PIP) install --quiet --disable-pip-version-check --no-deps --no-build-isolation --use-pep517 \
+		$(foreach p,$(PACKAGES),-e src/$(p))
+	@# Editable installs skip data_files: register the packages in the venv's ament index by hand.
+	for p in $(PACKAGES); do \
+		install -D -m 644 src/$$p/resource/$$p $(VENV)/share/ament_index/resource_index/packages/$$p; \
+		install -D -m 644 src/$$p/package.xml $(VENV)/share/$$p/package.xml; \
+	done
+	$(PY) -c "import rclpy, sail_bringup.cli.main"
+	touch $(STAMP)
+
+lint: setup
+	$(VENV)/bin/ruff check .
+
+test: setup lint
+	$(VENV)/bin/pytest -n $(JOBS) $(PYTEST_ARGS)
+
+run: setup
+	$(VENV)/bin/sailbot run config/missions/default.yaml --engine inprocess --out bags/default
+
+doctor: setup
+	$(VENV)/bin/sailbot doctor
+
+bench: setup
+	for b in bench/*.py; do $(PY) $$b || exit 1; done
+
+freeze: setup
+	( echo "# Exact versions of every package in .venv (pip freeze). Regenerate with \`make freeze\` after changing requirements.txt."; \
+	  $(PIP) freeze --all --exclude-editable | grep -v '^sail_' ) > constraints.txt
+
+clean:
+	rm -rf $(VENV) build install log .pytest_cache .ruff_cache

@@ -1,0 +1,67 @@
+"""Workspace-wide pytest setup: DDS isolation and node-process fixtures.
+
+Every test process (each xdist worker) gets ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``
+and a ``ROS_DOMAIN_ID`` unique to this test run and worker, set before any test
+imports rclpy. Child processes inherit it through :func:`sail_msgs_py.procs.ros_env`.
+"""
+
+from __future__ import annotations
+
+import os
+import zlib
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from sail_msgs_py.procs import NodeProcess, ProcessGroup, ros_env
+
+REPO = Path(__file__).resolve().parent
+
+
+def _domain_id() -> int:
+    """1-100, spread by the xdist run id and worker index so parallel workers and runs differ."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
+    idx = int(worker[2:]) if worker[2:].isdigit() else 0
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID") or f"{os.getpid()}"
+    return 1 + (zlib.crc32(run.encode()) + idx) % 100
+
+
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ["ROS_DOMAIN_ID"] = str(_domain_id())
+os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ["SAILBOT_CONFIG"] = str(REPO / "config")
+
+
+@pytest.fixture
+def ros_domain_env() -> dict[str, str]:
+    """The environment to give any process that speaks DDS in a test."""
+    return ros_env()
+
+
+@pytest.fixture
+def node_procs(tmp_path: Path) -> Iterator[ProcessGroup]:
+    """A :class:`ProcessGroup` whose processes are all stopped at the end of the test.
+
+    Start processes with ``node_procs.start(NodeProcess(...))`` or the :func:`start_node` helper;
+    their logs are in ``tmp_path / "logs"``.
+    """
+    group = ProcessGroup()
+    group.log_dir = tmp_path / "logs"  # type: ignore[attr-defined]
+    try:
+        yield group
+    finally:
+        codes = group.stop_all()
+        leftovers = [p.name for p in group.procs if p.alive]
+        assert not leftovers, f"processes still alive after stop: {leftovers} (exit codes {codes})"
+
+
+def start_node(group: ProcessGroup, name: str, module: str, *args: str, **kw) -> NodeProcess:
+    """Start ``python -m module args`` in ``group`` with the test's DDS environment."""
+    log_dir: Path = group.log_dir  # type: ignore[attr-defined]
+    return group.start(NodeProcess.python_module(name, module, list(args), log_dir / f"{name}.log", **kw))
+
+
+@pytest.fixture
+def repo_root() -> Path:
+    return REPO

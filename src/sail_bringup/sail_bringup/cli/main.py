@@ -1,0 +1,70 @@
+"""Entry point of the ``sailbot`` command.
+
+Each subcommand lives in its own module, listed in :data:`SUBCOMMANDS`. A
+subcommand module defines:
+
+- ``NAME`` (str) and ``HELP`` (one line);
+- ``add_arguments(parser: argparse.ArgumentParser) -> None``;
+- ``run(args: argparse.Namespace) -> int`` (the exit code).
+
+Modules import only argparse-level things at import time; heavy imports
+(rclpy, matplotlib, numpy-heavy cores) go inside ``run`` so that
+``sailbot --help`` stays fast. Any :class:`~sail_msgs_py.errors.SailbotError`
+escaping ``run`` becomes ``sailbot <cmd>: error: <message>`` and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from sail_bringup import __version__
+from sail_msgs_py.errors import SailbotError
+
+SUBCOMMANDS: tuple[str, ...] = (
+    "sail_bringup.cli.doctor",
+)
+"""Module paths of the subcommands, in the order ``--help`` lists them."""
+
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="sailbot",
+        description=(
+            "sailbot: simulate an autonomous sailboat, run its pilot, put its microcontroller in the loop, "
+            "record and analyse bags, compute polars and run experiments."
+        ),
+    )
+    parser.add_argument("--version", action="version", version=f"sailbot {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for path in SUBCOMMANDS:
+        mod = importlib.import_module(path)
+        p = sub.add_parser(mod.NAME, help=mod.HELP, description=mod.HELP)
+        mod.add_arguments(p)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "_run", None):
+        parser.print_help()
+        return EXIT_USAGE
+    try:
+        return int(args._run(args))
+    except SailbotError as exc:
+        print(f"sailbot {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"sailbot {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

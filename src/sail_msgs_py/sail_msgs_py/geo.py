@@ -1,0 +1,169 @@
+"""Latitude/longitude <-> local ENU metres around a mission origin.
+
+The default model is exact WGS-84: the point on the ellipsoid (height 0) is
+converted to ECEF and then to the East-North-Up tangent plane at the origin;
+(east_m, north_m) are the first two ENU components, the same numbers that
+``pymap3d.geodetic2enu(lat, lon, 0, lat0, lon0, 0)`` gives. The inverse finds
+the point on the ellipsoid directly below/above the plane point (a short
+Newton iteration along the local up axis), so the pair round-trips to well
+below a millimetre out to several hundred kilometres.
+
+The papers' spherical formula (equirectangular, R = 6,371,000 m) is available
+with ``model="sphere"``. It is what paper 2's GPS emulator uses.
+
+Angles are degrees at this edge (latitude north positive, longitude east
+positive); distances are metres. Works on floats and numpy arrays.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+
+from sail_msgs_py.errors import GeoError
+
+WGS84_A_M = 6378137.0
+"""WGS-84 semi-major axis (m)."""
+WGS84_F = 1.0 / 298.257223563
+"""WGS-84 flattening (dimensionless)."""
+WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
+"""WGS-84 first eccentricity squared."""
+WGS84_B_M = WGS84_A_M * (1.0 - WGS84_F)
+"""WGS-84 semi-minor axis (m)."""
+SPHERE_R_M = 6371000.0
+"""Mean Earth radius of the papers' spherical formula (m)."""
+
+Model = Literal["wgs84", "sphere"]
+MODELS: tuple[str, ...] = ("wgs84", "sphere")
+
+
+def _out(x: np.ndarray) -> float | np.ndarray:
+    return float(x) if np.ndim(x) == 0 else x
+
+
+def _check_latlon(name: str, lat_deg: np.ndarray, lon_deg: np.ndarray) -> None:
+    if not np.all(np.isfinite(lat_deg)) or not np.all(np.isfinite(lon_deg)):
+        raise GeoError(f"{name}: latitude/longitude must be finite, got lat={lat_deg!r} lon={lon_deg!r}")
+    if np.any(np.abs(lat_deg) > 90.0):
+        raise GeoError(f"{name}: latitude {lat_deg!r} deg is outside [-90, 90]")
+    if np.any(np.abs(lon_deg) > 540.0):
+        raise GeoError(f"{name}: longitude {lon_deg!r} deg is outside [-540, 540]")
+
+
+def _check_model(model: str) -> None:
+    if model not in MODELS:
+        raise GeoError(f"geo model {model!r} is unknown; allowed: {', '.join(MODELS)}")
+
+
+def _geodetic_to_ecef(lat_rad: np.ndarray, lon_rad: np.ndarray, h_m: np.ndarray | float = 0.0):
+    sl, cl = np.sin(lat_rad), np.cos(lat_rad)
+    n = WGS84_A_M / np.sqrt(1.0 - WGS84_E2 * sl * sl)
+    x = (n + h_m) * cl * np.cos(lon_rad)
+    y = (n + h_m) * cl * np.sin(lon_rad)
+    z = (n * (1.0 - WGS84_E2) + h_m) * sl
+    return x, y, z
+
+
+def _ecef_to_geodetic(x: np.ndarray, y: np.ndarray, z: np.ndarray):
+    """ECEF (m) to geodetic latitude, longitude (rad) and height (m); Bowring plus Newton refinement."""
+    lon = np.arctan2(y, x)
+    p = np.hypot(x, y)
+    ep2 = (WGS84_A_M**2 - WGS84_B_M**2) / WGS84_B_M**2
+    theta = np.arctan2(z * WGS84_A_M, p * WGS84_B_M)
+    lat = np.arctan2(z + ep2 * WGS84_B_M * np.sin(theta) ** 3, p - WGS84_E2 * WGS84_A_M * np.cos(theta) ** 3)
+    for _ in range(2):  # Bowring is already ~1e-9 m at the surface; two fixed-point steps make it exact
+        sl = np.sin(lat)
+        n = WGS84_A_M / np.sqrt(1.0 - WGS84_E2 * sl * sl)
+        lat = np.arctan2(z + WGS84_E2 * n * sl, p)
+    sl, cl = np.sin(lat), np.cos(lat)
+    n = WGS84_A_M / np.sqrt(1.0 - WGS84_E2 * sl * sl)
+    # Height, robust at both the equator and the poles.
+    h = p * cl + z * sl - n * (1.0 - WGS84_E2 * sl * sl)
+    return lat, lon, h
+
+
+def _enu_basis(lat0_rad: float, lon0_rad: float) -> np.ndarray:
+    """Rows are the east, north and up unit vectors of the tangent plane, in ECEF."""
+    sl, cl = math.sin(lat0_rad), math.cos(lat0_rad)
+    so, co = math.sin(lon0_rad), math.cos(lon0_rad)
+    return np.array([[-so, co, 0.0], [-sl * co, -sl * so, cl], [cl * co, cl * so, sl]])
+
+
+def latlon_to_enu(
+    lat_deg: float | np.ndarray,
+    lon_deg: float | np.ndarray,
+    origin_lat_deg: float,
+    origin_lon_deg: float,
+    model: Model = "wgs84",
+) -> tuple[float | np.ndarray, float | np.ndarray]:
+    """Latitude/longitude (deg) to local ``(east_m, north_m)`` around the origin.
+
+    ``model="wgs84"`` (default): tangent-plane ENU on the WGS-84 ellipsoid.
+    ``model="sphere"``: the papers' equirectangular formula with R = 6,371,000 m.
+    Raises :class:`GeoError` on a non-finite or out-of-range latitude.
+    """
+    _check_model(model)
+    lat = np.asarray(lat_deg, dtype=float)
+    lon = np.asarray(lon_deg, dtype=float)
+    _check_latlon("point", lat, lon)
+    _check_latlon("origin", np.asarray(origin_lat_deg, float), np.asarray(origin_lon_deg, float))
+    dlon_rad = np.radians((lon - origin_lon_deg + 180.0) % 360.0 - 180.0)
+    if model == "sphere":
+        north = SPHERE_R_M * np.radians(lat - origin_lat_deg)
+        east = SPHERE_R_M * dlon_rad * math.cos(math.radians(origin_lat_deg))
+        return _out(east), _out(north)
+    lat0, lon0 = math.radians(origin_lat_deg), math.radians(origin_lon_deg)
+    x, y, z = _geodetic_to_ecef(np.radians(lat), lon0 + dlon_rad)
+    x0, y0, z0 = _geodetic_to_ecef(np.asarray(lat0), np.asarray(lon0))
+    basis = _enu_basis(lat0, lon0)
+    d = np.stack([x - x0, y - y0, z - z0], axis=-1)
+    east = d @ basis[0]
+    north = d @ basis[1]
+    return _out(east), _out(north)
+
+
+def enu_to_latlon(
+    east_m: float | np.ndarray,
+    north_m: float | np.ndarray,
+    origin_lat_deg: float,
+    origin_lon_deg: float,
+    model: Model = "wgs84",
+) -> tuple[float | np.ndarray, float | np.ndarray]:
+    """Local ``(east_m, north_m)`` around the origin to latitude/longitude (deg); inverse of
+    :func:`latlon_to_enu` with the same ``model``. Longitude is wrapped into [-180, 180)."""
+    _check_model(model)
+    _check_latlon("origin", np.asarray(origin_lat_deg, float), np.asarray(origin_lon_deg, float))
+    e = np.asarray(east_m, dtype=float)
+    n = np.asarray(north_m, dtype=float)
+    if not np.all(np.isfinite(e)) or not np.all(np.isfinite(n)):
+        raise GeoError(f"enu_to_latlon: east/north must be finite, got east={e!r} north={n!r}")
+    if model == "sphere":
+        lat = origin_lat_deg + np.degrees(n / SPHERE_R_M)
+        lon = origin_lon_deg + np.degrees(e / (SPHERE_R_M * math.cos(math.radians(origin_lat_deg))))
+        return _out(lat), _out((lon + 180.0) % 360.0 - 180.0)
+    lat0, lon0 = math.radians(origin_lat_deg), math.radians(origin_lon_deg)
+    basis = _enu_basis(lat0, lon0)
+    origin = np.array(_geodetic_to_ecef(np.asarray(lat0), np.asarray(lon0)), dtype=float)
+    up_m = np.zeros_like(e + n)
+    for _ in range(6):  # Newton on the up offset so that the point lies on the ellipsoid (h = 0)
+        p = origin + e[..., None] * basis[0] + n[..., None] * basis[1] + up_m[..., None] * basis[2]
+        lat, lon, h = _ecef_to_geodetic(p[..., 0], p[..., 1], p[..., 2])
+        # dh/du = cos(angle between local normal and origin's up) ~ the dot product of the two normals
+        normal = np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1)
+        up_m = up_m - h / (normal @ basis[2])
+        if np.all(np.abs(h) < 1e-7):
+            break
+    p = origin + e[..., None] * basis[0] + n[..., None] * basis[1] + up_m[..., None] * basis[2]
+    lat, lon, _ = _ecef_to_geodetic(p[..., 0], p[..., 1], p[..., 2])
+    lon_deg = (np.degrees(lon) + 180.0) % 360.0 - 180.0
+    return _out(np.degrees(lat)), _out(lon_deg)
+
+
+def distance_m(lat1_deg: float, lon1_deg: float, lat2_deg: float, lon2_deg: float) -> float:
+    """Great-circle (haversine) distance between two points on the mean sphere, in metres."""
+    p1, p2 = math.radians(lat1_deg), math.radians(lat2_deg)
+    dp, dl = p2 - p1, math.radians(lon2_deg - lon1_deg)
+    a = math.sin(dp / 2) ** 2 + math.cos(p1) * math.cos(p2) * math.sin(dl / 2) ** 2
+    return 2.0 * SPHERE_R_M * math.asin(min(1.0, math.sqrt(a)))

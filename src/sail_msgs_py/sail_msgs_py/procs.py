@@ -1,0 +1,196 @@
+"""Start, watch and stop node processes with DDS kept on the loopback interface.
+
+Used by the ``sailbot`` launcher and by the integration tests. Each process
+runs in its own session (so a terminal Ctrl-C reaches only the supervisor,
+which then stops the nodes in order), gets SIGTERM if the supervisor dies
+(Linux ``PR_SET_PDEATHSIG``), and writes stdout and stderr to a log file that
+:meth:`NodeProcess.tail` reads back for error messages.
+
+No rclpy import: this module only manages operating-system processes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+
+from sail_msgs_py.errors import ProcessError
+
+DISCOVERY_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
+DOMAIN_ENV = "ROS_DOMAIN_ID"
+MAX_DOMAIN_ID = 101
+"""Largest ROS_DOMAIN_ID that is safe with Fast DDS's default port mapping on Linux."""
+
+
+def ros_env(domain_id: int | None = None, base: Mapping[str, str] | None = None) -> dict[str, str]:
+    """An environment for ROS processes: LOCALHOST discovery unless the user chose a range.
+
+    ``AMENT_PREFIX_PATH`` defaults to this interpreter's prefix (the PyPI-wheel venv has none).
+
+    ``domain_id`` (0-101) overrides ``ROS_DOMAIN_ID``. Output is unbuffered so logs are live.
+    """
+    env = dict(os.environ if base is None else base)
+    env.setdefault(DISCOVERY_ENV, "LOCALHOST")
+    env.setdefault("AMENT_PREFIX_PATH", sys.prefix)
+    if domain_id is not None:
+        if not 0 <= domain_id <= MAX_DOMAIN_ID:
+            raise ProcessError(f"ROS_DOMAIN_ID {domain_id} is outside the allowed range 0-{MAX_DOMAIN_ID}")
+        env[DOMAIN_ENV] = str(domain_id)
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+def _die_with_parent() -> None:  # pragma: no cover - runs in the child
+    with contextlib.suppress(Exception):
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+
+
+class NodeProcess:
+    """One supervised process (usually a ROS node) with its log file."""
+
+    def __init__(
+        self,
+        name: str,
+        argv: Sequence[str],
+        log_path: Path,
+        env: Mapping[str, str] | None = None,
+        cwd: Path | None = None,
+    ) -> None:
+        self.name = name
+        self.argv = list(argv)
+        self.log_path = Path(log_path)
+        self.env = dict(env) if env is not None else ros_env()
+        self.cwd = cwd
+        self._popen: subprocess.Popen[bytes] | None = None
+
+    @classmethod
+    def python_module(cls, name: str, module: str, args: Sequence[str], log_path: Path, **kw) -> NodeProcess:
+        """A process running ``python -m module args`` with this interpreter."""
+        return cls(name, [sys.executable, "-m", module, *args], log_path, **kw)
+
+    @property
+    def pid(self) -> int | None:
+        return None if self._popen is None else self._popen.pid
+
+    def start(self) -> NodeProcess:
+        """Start the process; its output goes to :attr:`log_path`."""
+        if self._popen is not None:
+            raise ProcessError(f"{self.name}: already started (pid {self._popen.pid})")
+        self.log_path.parent.mkdir(parents=True, exist_ok=True)
+        with open(self.log_path, "wb") as log:
+            try:
+                self._popen = subprocess.Popen(
+                    self.argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                    env=self.env, cwd=self.cwd, start_new_session=True, preexec_fn=_die_with_parent,
+                )
+            except OSError as exc:
+                raise ProcessError(f"{self.name}: cannot start {self.argv[0]!r}: {exc}") from exc
+        return self
+
+    def poll(self) -> int | None:
+        """The exit code, or None while it runs (or before start)."""
+        return None if self._popen is None else self._popen.poll()
+
+    @property
+    def alive(self) -> bool:
+        return self._popen is not None and self._popen.poll() is None
+
+    def log_text(self) -> str:
+        try:
+            return self.log_path.read_text(errors="replace")
+        except FileNotFoundError:
+            return ""
+
+    def tail(self, n: int = 20) -> list[str]:
+        """The last ``n`` lines of the process's log."""
+        return self.log_text().splitlines()[-n:]
+
+    def wait_for_log(self, pattern: str, timeout_s: float) -> re.Match[str]:
+        """Wait until a line of the log matches ``pattern`` (regex); raise if it dies or times out."""
+        rx = re.compile(pattern)
+        deadline = time.monotonic() + timeout_s
+        while True:
+            m = rx.search(self.log_text())
+            if m:
+                return m
+            if self._popen is not None and self._popen.poll() is not None:
+                raise ProcessError(
+                    f"{self.name} exited with code {self._popen.returncode} before logging {pattern!r}; "
+                    f"last lines:\n" + "\n".join(self.tail())
+                )
+            if time.monotonic() > deadline:
+                raise ProcessError(
+                    f"{self.name} did not log {pattern!r} within {timeout_s:.1f} s; last lines:\n"
+                    + "\n".join(self.tail())
+                )
+            time.sleep(0.05)
+
+    def wait(self, timeout_s: float) -> int:
+        """Wait for the process to exit by itself; return its exit code."""
+        if self._popen is None:
+            raise ProcessError(f"{self.name}: not started")
+        try:
+            return self._popen.wait(timeout_s)
+        except subprocess.TimeoutExpired as exc:
+            raise ProcessError(f"{self.name} did not exit within {timeout_s:.1f} s") from exc
+
+    def signal(self, sig: int) -> None:
+        if self.alive and self._popen is not None:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(self._popen.pid, sig)
+
+    def stop(self, timeout_s: float = 5.0) -> int | None:
+        """Stop gracefully: SIGINT, then SIGTERM, then SIGKILL, waiting ``timeout_s`` between each.
+
+        Returns the exit code (None if never started).
+        """
+        if self._popen is None:
+            return None
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            if self._popen.poll() is not None:
+                break
+            self.signal(sig)
+            try:
+                self._popen.wait(timeout_s if sig != signal.SIGKILL else 5.0)
+            except subprocess.TimeoutExpired:
+                continue
+        return self._popen.poll()
+
+
+class ProcessGroup:
+    """Processes started in order and stopped in reverse order (or an explicit order).
+
+    Use as a context manager so that nothing is left behind, whatever happens.
+    """
+
+    def __init__(self) -> None:
+        self.procs: list[NodeProcess] = []
+
+    def start(self, proc: NodeProcess) -> NodeProcess:
+        self.procs.append(proc)
+        return proc.start()
+
+    def dead(self) -> list[NodeProcess]:
+        """Processes that have exited."""
+        return [p for p in self.procs if p.poll() is not None]
+
+    def stop_all(self, order: Iterable[NodeProcess] | None = None, timeout_s: float = 5.0) -> dict[str, int | None]:
+        """Stop every process (reverse start order unless ``order`` is given); return exit codes by name."""
+        seq = list(order) if order is not None else list(reversed(self.procs))
+        seq += [p for p in reversed(self.procs) if p not in seq]
+        return {p.name: p.stop(timeout_s) for p in seq}
+
+    def __enter__(self) -> ProcessGroup:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop_all()

@@ -1,0 +1,65 @@
+"""The one place where sailbot nodes start and stop rclpy (this module imports rclpy lazily).
+
+Jazzy's ``rclpy.init()`` is not yet a context manager, so :func:`ros_session`
+gives the ros2/examples shape on Jazzy too::
+
+    def main(args=None):
+        return spin_node(SimNode, args)
+
+:func:`spin_node` builds the node, spins it, turns Ctrl-C and an external
+shutdown into a clean exit (code 0), and a :class:`~sail_msgs_py.errors.SailbotError`
+raised while building the node (a bad parameter, a missing boat file) into a
+one-line error on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
+
+from sail_msgs_py.errors import SailbotError
+
+EXIT_BAD_PARAMETER = 2
+
+
+@contextlib.contextmanager
+def ros_session(args: Sequence[str] | None = None) -> Iterator[None]:
+    """``rclpy.init(args)`` on entry and ``rclpy.try_shutdown()`` on exit."""
+    import rclpy
+
+    rclpy.init(args=args)
+    try:
+        yield
+    finally:
+        rclpy.try_shutdown()
+
+
+def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> int:
+    """Create a node with ``factory()`` inside a ROS session and spin it until shutdown."""
+    import os
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    node = None
+    try:
+        with ros_session(args):
+            try:
+                node = factory()
+            except SailbotError as exc:
+                print(f"error: {exc}", file=sys.stderr, flush=True)
+                return EXIT_BAD_PARAMETER
+            rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            with contextlib.suppress(Exception):
+                close = getattr(node, "close", None)
+                if callable(close):
+                    close()
+                node.destroy_node()
+    return 0

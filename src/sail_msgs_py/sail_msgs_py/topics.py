@@ -1,0 +1,132 @@
+"""Topic names, message types and QoS profiles: DESIGN section 4, in code.
+
+Other packages take every topic name, type and QoS from here and never retype
+them. Names are relative (no leading slash in the resolved sense is needed by
+users): a node started in a namespace ``/boat1`` publishes ``/boat1/sim/odom``.
+The constants keep the leading slash of the contract; :attr:`Topic.relative`
+gives the namespace-relative form that nodes should use.
+
+Nothing here imports rclpy at import time: :meth:`QosSpec.to_rclpy` and
+:meth:`Topic.msg_class` import lazily, so pure cores can use the names.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Any, Literal
+
+Reliability = Literal["reliable", "best_effort"]
+Durability = Literal["volatile", "transient_local"]
+
+
+@dataclass(frozen=True)
+class QosSpec:
+    """A QoS profile described without rclpy (history is always keep-last)."""
+
+    name: str
+    reliability: Reliability
+    durability: Durability
+    depth: int
+
+    def to_rclpy(self) -> Any:
+        """The equivalent ``rclpy.qos.QoSProfile``."""
+        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+        return QoSProfile(
+            history=HistoryPolicy.KEEP_LAST,
+            depth=self.depth,
+            reliability=(
+                ReliabilityPolicy.RELIABLE if self.reliability == "reliable" else ReliabilityPolicy.BEST_EFFORT
+            ),
+            durability=(
+                DurabilityPolicy.TRANSIENT_LOCAL
+                if self.durability == "transient_local"
+                else DurabilityPolicy.VOLATILE
+            ),
+        )
+
+
+SENSOR_QOS = QosSpec("sensor_data", "best_effort", "volatile", 5)
+"""Sensor topics: best effort, keep last 5 (as rclpy's qos_profile_sensor_data)."""
+RELIABLE_QOS = QosSpec("reliable", "reliable", "volatile", 10)
+"""Commands, pilot outputs and simulator ground truth: reliable, keep last 10."""
+LATCHED_QOS = QosSpec("latched", "reliable", "transient_local", 1)
+"""Mission: reliable, transient local (latched), keep last 1."""
+CLOCK_QOS = QosSpec("clock", "best_effort", "volatile", 1)
+"""/clock, as rclpy's time source subscribes to it (best effort, depth 1)."""
+
+
+@dataclass(frozen=True)
+class Topic:
+    """One topic of the contract: its name, its ROS 2 type (``pkg/msg/Name``) and its QoS."""
+
+    name: str
+    type_name: str
+    qos: QosSpec
+    description: str
+
+    @property
+    def relative(self) -> str:
+        """The name without its leading slash, so that namespaces and remapping apply."""
+        return self.name.lstrip("/")
+
+    def msg_class(self) -> type:
+        """Import and return the rclpy message class (e.g. ``nav_msgs.msg.Odometry``)."""
+        pkg, kind, cls = self.type_name.split("/")
+        return getattr(importlib.import_module(f"{pkg}.{kind}"), cls)
+
+
+CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", CLOCK_QOS, "simulation clock (sim_node only)")
+SIM_ODOM = Topic(
+    "/sim/odom", "nav_msgs/msg/Odometry", RELIABLE_QOS,
+    "ground truth; frame map (ENU), child base_link (FLU); twist in base_link",
+)
+SIM_TRUE_WIND = Topic(
+    "/sim/true_wind", "geometry_msgs/msg/Vector3Stamped", RELIABLE_QOS, "true wind at the boat, ENU velocity, m/s"
+)
+SIM_CURRENT = Topic(
+    "/sim/current", "geometry_msgs/msg/Vector3Stamped", RELIABLE_QOS, "current at the boat, ENU velocity, m/s"
+)
+SIM_JOINT_STATES = Topic(
+    "/sim/joint_states", "sensor_msgs/msg/JointState", RELIABLE_QOS,
+    "actual rudder_joint and sail_joint angles, rad",
+)
+GPS_FIX = Topic("/gps/fix", "sensor_msgs/msg/NavSatFix", SENSOR_QOS, "GPS fix, WGS-84, covariance filled")
+GPS_VEL = Topic("/gps/vel", "geometry_msgs/msg/TwistStamped", SENSOR_QOS, "velocity over ground, ENU, m/s")
+WIND_APPARENT = Topic(
+    "/wind/apparent", "geometry_msgs/msg/Vector3Stamped", SENSOR_QOS, "apparent wind velocity in base_link (FLU), m/s"
+)
+IMU_DATA = Topic("/imu/data", "sensor_msgs/msg/Imu", SENSOR_QOS, "orientation ENU; unknown fields per REP-145")
+SPEED_WATER = Topic(
+    "/speed/water", "geometry_msgs/msg/TwistStamped", SENSOR_QOS, "speed through water, linear.x in base_link, m/s"
+)
+MISSION_WAYPOINTS = Topic(
+    "/mission/waypoints", "nav_msgs/msg/Path", LATCHED_QOS, "mission marks as poses in map (ENU), latched"
+)
+PILOT_DESIRED_HEADING = Topic(
+    "/pilot/desired_heading", "std_msgs/msg/Float64", RELIABLE_QOS, "desired ENU yaw, rad"
+)
+PILOT_MODE = Topic("/pilot/mode", "std_msgs/msg/String", RELIABLE_QOS, "sailing mode (upwind, direct, ...)")
+PILOT_STATUS = Topic(
+    "/pilot/status", "diagnostic_msgs/msg/DiagnosticArray", RELIABLE_QOS,
+    "active waypoint, validations, faults",
+)
+CMD_RUDDER = Topic("/cmd/rudder", "std_msgs/msg/Float64", RELIABLE_QOS, "rudder angle, rad, positive turns to port")
+CMD_SAIL = Topic("/cmd/sail", "std_msgs/msg/Float64", RELIABLE_QOS, "sheet limit, rad in [0, pi/2]")
+
+ALL_TOPICS: tuple[Topic, ...] = (
+    CLOCK, SIM_ODOM, SIM_TRUE_WIND, SIM_CURRENT, SIM_JOINT_STATES, GPS_FIX, GPS_VEL, WIND_APPARENT,
+    IMU_DATA, SPEED_WATER, MISSION_WAYPOINTS, PILOT_DESIRED_HEADING, PILOT_MODE, PILOT_STATUS,
+    CMD_RUDDER, CMD_SAIL,
+)
+"""Every topic of the contract, in DESIGN order."""
+
+BY_NAME: dict[str, Topic] = {t.name: t for t in ALL_TOPICS}
+
+FRAME_MAP = "map"
+"""World frame id: ENU, origin at the mission origin."""
+FRAME_BASE_LINK = "base_link"
+"""Body frame id: FLU at the centre of mass."""
+JOINT_RUDDER = "rudder_joint"
+JOINT_SAIL = "sail_joint"

@@ -1,0 +1,27 @@
+"""ament_python package sail_sim: sailbot physics and environment core, VPP, simulator and sensor-emulator nodes"""
+
+from setuptools import find_packages, setup
+
+PACKAGE = "sail_sim"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "test.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="sailbot developers",
+    maintainer_email="sailbot@example.org",
+    description="sailbot physics and environment core, VPP, simulator and sensor-emulator nodes",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+
+        ],
+    },
+)
