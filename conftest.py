@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from sail_msgs_py.procs import NodeProcess, ProcessGroup, ros_env
+from sail_msgs_py.procs import ProcessGroup, ros_env
 
 REPO = Path(__file__).resolve().parent
 
@@ -43,23 +43,16 @@ def ros_domain_env() -> dict[str, str]:
 def node_procs(tmp_path: Path) -> Iterator[ProcessGroup]:
     """A :class:`ProcessGroup` whose processes are all stopped at the end of the test.
 
-    Start processes with ``node_procs.start(NodeProcess(...))`` or the :func:`start_node` helper;
-    their logs are in ``tmp_path / "logs"``.
+    Start processes with ``node_procs.start_python(name, module, args)`` or
+    ``node_procs.start_exe(name, argv)``; their logs are in ``tmp_path / "logs"``.
     """
-    group = ProcessGroup()
-    group.log_dir = tmp_path / "logs"  # type: ignore[attr-defined]
+    group = ProcessGroup(log_dir=tmp_path / "logs")
     try:
         yield group
     finally:
         codes = group.stop_all()
         leftovers = [p.name for p in group.procs if p.alive]
         assert not leftovers, f"processes still alive after stop: {leftovers} (exit codes {codes})"
-
-
-def start_node(group: ProcessGroup, name: str, module: str, *args: str, **kw) -> NodeProcess:
-    """Start ``python -m module args`` in ``group`` with the test's DDS environment."""
-    log_dir: Path = group.log_dir  # type: ignore[attr-defined]
-    return group.start(NodeProcess.python_module(name, module, list(args), log_dir / f"{name}.log", **kw))
 
 
 @pytest.fixture

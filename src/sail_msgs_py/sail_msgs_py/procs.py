@@ -172,12 +172,21 @@ class ProcessGroup:
     Use as a context manager so that nothing is left behind, whatever happens.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, log_dir: Path | None = None) -> None:
         self.procs: list[NodeProcess] = []
+        self.log_dir = Path(log_dir) if log_dir is not None else Path.cwd() / "log"
 
     def start(self, proc: NodeProcess) -> NodeProcess:
         self.procs.append(proc)
         return proc.start()
+
+    def start_python(self, name: str, module: str, args: Sequence[str] = (), **kw) -> NodeProcess:
+        """Start ``python -m module args`` (this interpreter), logging to ``log_dir/name.log``."""
+        return self.start(NodeProcess.python_module(name, module, list(args), self.log_dir / f"{name}.log", **kw))
+
+    def start_exe(self, name: str, argv: Sequence[str], **kw) -> NodeProcess:
+        """Start an executable (``argv[0]``), logging to ``log_dir/name.log``."""
+        return self.start(NodeProcess(name, argv, self.log_dir / f"{name}.log", **kw))
 
     def dead(self) -> list[NodeProcess]:
         """Processes that have exited."""

@@ -16,7 +16,9 @@ NAME = "doctor"
 HELP = "check the ROS 2 installation, DDS discovery and a two-process pub/sub on loopback"
 
 PACKAGES = ("sail_msgs_py", "sail_sim", "sail_pilot", "sail_drivers", "sail_bringup")
-PY_DEPS = ("numpy", "scipy", "yaml", "serial", "pynmea2", "pymap3d", "rosbags", "mcap", "mcap_ros2", "matplotlib", "tqdm")
+PY_DEPS = (
+    "numpy", "scipy", "yaml", "serial", "pynmea2", "pymap3d", "rosbags", "mcap", "mcap_ros2", "matplotlib", "tqdm",
+)
 VALID_RANGES = ("LOCALHOST", "SUBNET", "OFF", "SYSTEM_DEFAULT")
 
 
@@ -48,7 +50,8 @@ def check_rclpy() -> Check:
         from rclpy.utilities import get_rmw_implementation_identifier
     except Exception as exc:  # any import failure is what we report
         return Check("rclpy import", "FAIL", f"{type(exc).__name__}: {exc}",
-                     "run `make setup` (installs ros-jazzy-rclpy[fastrtps] into .venv), or source a ROS 2 Jazzy install")
+                     "run `make setup` (installs ros-jazzy-rclpy[fastrtps] into .venv), "
+                     "or source a ROS 2 Jazzy install")
     return Check("rclpy import", "PASS", f"rclpy from {Path(rclpy.__file__).parent}; "
                  f"RMW {get_rmw_implementation_identifier()}")
 
