@@ -1,0 +1,44 @@
+"""The cores never import rclpy (DESIGN section 2).
+
+Each module is imported in a fresh interpreter, which then asserts that
+``rclpy`` is not in ``sys.modules``. Add every new core module here.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+CORE_MODULES = [
+    # sail_msgs_py: the contract itself must be importable without rclpy
+    "sail_msgs_py",
+    "sail_msgs_py.errors",
+    "sail_msgs_py.frames",
+    "sail_msgs_py.geo",
+    "sail_msgs_py.topics",
+    "sail_msgs_py.paths",
+    "sail_msgs_py.procs",
+]
+
+
+@pytest.mark.parametrize("module", CORE_MODULES)
+def test_core_module_does_not_import_rclpy(module: str) -> None:
+    code = (
+        f"import sys, importlib; importlib.import_module({module!r}); "
+        "bad = sorted(m for m in sys.modules if m == 'rclpy' or m.startswith('rclpy.')); "
+        "print(','.join(bad)); sys.exit(1 if bad else 0)"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, f"{module} imports rclpy: {res.stdout.strip()} {res.stderr.strip()[-500:]}"
+
+
+def test_the_check_can_fail() -> None:
+    """The probe really detects rclpy: sail_msgs_py.rosutil's ros_session imports it when used."""
+    code = (
+        "import sys; from sail_msgs_py.topics import SENSOR_QOS; SENSOR_QOS.to_rclpy(); "
+        "sys.exit(0 if 'rclpy' in sys.modules else 1)"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stderr[-500:]
