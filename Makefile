@@ -23,6 +23,8 @@ $(STAMP): $(SETUP_INPUTS)
 		install -D -m 644 src/$$p/resource/$$p $(VENV)/share/ament_index/resource_index/packages/$$p; \
 		install -D -m 644 src/$$p/package.xml $(VENV)/share/$$p/package.xml; \
 	done
+	@# colcon must not crawl into the venv (it holds the ROS packages' package.xml files).
+	touch $(VENV)/COLCON_IGNORE
 	$(PY) -c "import rclpy, sail_bringup.cli.main"
 	touch $(STAMP)
 

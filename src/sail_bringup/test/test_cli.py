@@ -1,0 +1,78 @@
+"""The ``sailbot`` command: help, version, subcommand registry and doctor."""
+
+from __future__ import annotations
+
+import importlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from sail_bringup import __version__
+from sail_bringup.cli.main import SUBCOMMANDS, main
+
+SAILBOT = Path(sys.executable).with_name("sailbot")
+
+
+def run_cli(*args: str, env: dict[str, str] | None = None, timeout: float = 60) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([str(SAILBOT), *args], capture_output=True, text=True, timeout=timeout,
+                          env=env if env is not None else os.environ.copy())
+
+
+def test_help_lists_every_subcommand() -> None:
+    res = run_cli("--help")
+    assert res.returncode == 0
+    for path in SUBCOMMANDS:
+        assert importlib.import_module(path).NAME in res.stdout
+
+
+def test_version() -> None:
+    res = run_cli("--version")
+    assert res.returncode == 0 and res.stdout.strip() == f"sailbot {__version__}"
+
+
+@pytest.mark.parametrize("path", SUBCOMMANDS)
+def test_every_subcommand_has_help(path: str) -> None:
+    mod = importlib.import_module(path)
+    res = run_cli(mod.NAME, "--help")
+    assert res.returncode == 0, res.stderr
+    assert "usage: sailbot " + mod.NAME in res.stdout
+
+
+def test_subcommand_modules_are_cheap_to_import() -> None:
+    code = ("import sys; import sail_bringup.cli.main as m; m.build_parser(); "
+            "heavy = [x for x in ('rclpy', 'matplotlib', 'scipy', 'rosbags') if x in sys.modules]; "
+            "print(heavy); sys.exit(1 if heavy else 0)")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, f"building the parser imported heavy modules: {res.stdout}"
+
+
+def test_no_command_prints_help_and_fails(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main([]) == 2
+    assert "usage: sailbot" in capsys.readouterr().out
+
+
+def test_doctor_passes() -> None:
+    res = run_cli("doctor", timeout=60)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "FAIL" not in res.stdout
+    assert "PASS  pub/sub self-test" in res.stdout
+
+
+def test_doctor_fails_with_discovery_off_and_says_how_to_fix() -> None:
+    env = os.environ.copy()
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "OFF"
+    res = run_cli("doctor", "--timeout", "3", env=env, timeout=60)
+    assert res.returncode == 1
+    assert "FAIL  pub/sub self-test" in res.stdout
+    assert "fix: export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST" in res.stdout
+
+
+def test_doctor_rejects_a_bad_domain_id() -> None:
+    env = os.environ.copy()
+    env["ROS_DOMAIN_ID"] = "250"
+    res = run_cli("doctor", "--skip-selftest", env=env)
+    assert res.returncode == 1
+    assert "FAIL  domain id" in res.stdout and "0-101" in res.stdout

@@ -1,0 +1,111 @@
+"""Ground truth of one boat at one instant, as plain values: the input of every sensor emulator.
+
+Frames and units (DESIGN section 3):
+
+- position ``east_m``, ``north_m``: the ``map`` frame (ENU) around the mission origin, m, over ground;
+- ``yaw_enu_rad``: heading of the bow, counter-clockwise from east, rad;
+- body velocities are in *level* FLU axes (x forward along the bow's horizontal projection, y left,
+  horizontal; the yaw-only frame of a 3/4-DOF model), m/s: ``u/v_water`` through the water,
+  ``u/v_ground`` over ground (through the water plus the current);
+- ``roll_rad`` (heel, positive = starboard side down, REP-103) and ``pitch_rad`` (positive = bow down);
+- rates ``roll_rate_radps``, ``pitch_rate_radps``, ``yaw_rate_radps`` are the body angular velocity (p, q, r);
+- ``accel_flu_mps2``: acceleration of the centre of mass over ground in level FLU axes, m/s^2,
+  *without* gravity (the IMU emulator adds the specific-force term);
+- ``true_wind_enu_mps`` and ``current_enu_mps``: velocity vectors (where the air / water goes), ENU, m/s.
+
+:func:`truth_from_sim_outputs` builds a sample from the physics ``Simulator.outputs()`` of boat i.
+No rclpy import.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from sail_msgs_py.frames import body_to_world_enu, world_enu_to_body
+
+from sail_sim.sensors.errors import SensorError
+
+
+@dataclass(frozen=True, slots=True)
+class TruthSample:
+    """The true state of one boat at ``t_s`` (see the module docstring for frames and units)."""
+
+    t_s: float
+    east_m: float
+    north_m: float
+    yaw_enu_rad: float
+    u_water_mps: float = 0.0
+    v_water_mps: float = 0.0
+    u_ground_mps: float = 0.0
+    v_ground_mps: float = 0.0
+    yaw_rate_radps: float = 0.0
+    roll_rad: float = 0.0
+    pitch_rad: float = 0.0
+    roll_rate_radps: float = 0.0
+    pitch_rate_radps: float = 0.0
+    accel_flu_mps2: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    true_wind_enu_mps: tuple[float, float] = (0.0, 0.0)
+    current_enu_mps: tuple[float, float] = (0.0, 0.0)
+
+    @property
+    def vel_ground_enu_mps(self) -> tuple[float, float]:
+        """Velocity over ground (east, north), m/s."""
+        return body_to_world_enu(self.u_ground_mps, self.v_ground_mps, self.yaw_enu_rad)
+
+    @property
+    def sog_mps(self) -> float:
+        """Speed over ground, m/s."""
+        return math.hypot(self.u_ground_mps, self.v_ground_mps)
+
+    @classmethod
+    def from_world(
+        cls,
+        t_s: float,
+        east_m: float,
+        north_m: float,
+        yaw_enu_rad: float,
+        vel_water_enu_mps: tuple[float, float],
+        current_enu_mps: tuple[float, float] = (0.0, 0.0),
+        true_wind_enu_mps: tuple[float, float] = (0.0, 0.0),
+        **rest: Any,
+    ) -> TruthSample:
+        """Build a sample from world-frame (ENU) velocities: through the water and the current, m/s.
+
+        ``rest`` takes the remaining fields (rates, attitude, acceleration) by name.
+        """
+        u_w, v_w = world_enu_to_body(vel_water_enu_mps[0], vel_water_enu_mps[1], yaw_enu_rad)
+        ge = vel_water_enu_mps[0] + current_enu_mps[0]
+        gn = vel_water_enu_mps[1] + current_enu_mps[1]
+        u_g, v_g = world_enu_to_body(ge, gn, yaw_enu_rad)
+        return cls(
+            t_s=float(t_s), east_m=float(east_m), north_m=float(north_m), yaw_enu_rad=float(yaw_enu_rad),
+            u_water_mps=float(u_w), v_water_mps=float(v_w), u_ground_mps=float(u_g), v_ground_mps=float(v_g),
+            true_wind_enu_mps=(float(true_wind_enu_mps[0]), float(true_wind_enu_mps[1])),
+            current_enu_mps=(float(current_enu_mps[0]), float(current_enu_mps[1])),
+            **rest,
+        )
+
+
+def _get(out: Any, names: tuple[str, ...], i: int, default: float | None = None) -> float:
+    """The first of ``names`` found in ``out`` (a mapping or an object with attributes), element i."""
+    for name in names:
+        if isinstance(out, Mapping):
+            if name in out:
+                val = out[name]
+                break
+        elif hasattr(out, name):
+            val = getattr(out, name)
+            break
+    else:
+        if default is not None:
+            return default
+        raise SensorError(f"simulator outputs have none of the fields {', '.join(names)}")
+    try:
+        return float(val[i])
+    except TypeError:
+        return float(val)
+    except IndexError as exc:
+        raise SensorError(f"simulator output {names[0]!r} has no boat {i}") from exc
