@@ -21,6 +21,7 @@ CORE_MODULES = [
     "sail_msgs_py.paths",
     "sail_msgs_py.procs",
     "sail_msgs_py.readings",
+    "sail_msgs_py.params",
 ]
 
 

@@ -1,0 +1,178 @@
+"""ROS parameters declared from specs: every parameter has a description, a unit and a range.
+
+A node lists its parameters as :class:`ParamSpec` values; :func:`declare_params`
+declares them on the node (with rclpy descriptors carrying the description and
+the range, so ``ros2 param describe`` shows them), validates the values that
+came from ``--ros-args --params-file`` or ``-p``, and raises
+:class:`ParameterError` naming the node, the parameter, the value and what is
+allowed. A parameter in the params file that the node does not declare (a typo)
+is an error too.
+
+:func:`validate` and :func:`params_yaml` are pure (no rclpy): the launcher uses
+them to check and write per-node parameter files before it starts anything.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import yaml
+
+from sail_msgs_py.errors import SailMsgsError
+
+Value = bool | int | float | str | list[float] | list[int] | list[str]
+BUILTIN_PARAMS = frozenset({"use_sim_time", "start_type_description_service"})
+
+
+class ParameterError(SailMsgsError, ValueError):
+    """A ROS parameter has a value outside what its spec allows, or is unknown."""
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One ROS parameter: name, default, description, unit and allowed values.
+
+    ``min``/``max`` bound numbers (and every element of numeric lists); ``choices``
+    lists the allowed strings. ``unit`` is appended to the description.
+    """
+
+    name: str
+    default: Value
+    description: str
+    unit: str = ""
+    min: float | None = None
+    max: float | None = None
+    choices: tuple[str, ...] | None = None
+    read_only: bool = False
+
+    @property
+    def allowed(self) -> str:
+        """Human-readable allowed values, e.g. ``[0.0, 100.0] Hz``."""
+        if self.choices is not None:
+            return "one of " + ", ".join(self.choices)
+        if isinstance(self.default, bool):
+            return "true or false"
+        if isinstance(self.default, str):
+            return "a string"
+        if isinstance(self.default, list) and self.min is None and self.max is None:
+            return "a list"
+        lo = "-inf" if self.min is None else f"{self.min:g}"
+        hi = "inf" if self.max is None else f"{self.max:g}"
+        kind = type(self.default).__name__ if not isinstance(self.default, list) else "list"
+        return f"{kind} in [{lo}, {hi}]" + (f" {self.unit}" if self.unit else "")
+
+    @property
+    def full_description(self) -> str:
+        return f"{self.description} ({self.unit})" if self.unit else self.description
+
+
+def _coerce(spec: ParamSpec, value: Any, where: str) -> Value:
+    def bad(why: str) -> ParameterError:
+        return ParameterError(f"{where}: parameter '{spec.name}' = {value!r} {why}; allowed: {spec.allowed}")
+
+    d = spec.default
+    if isinstance(d, bool):
+        if not isinstance(value, bool):
+            raise bad("is not a boolean")
+        return value
+    if isinstance(d, int | float) and not isinstance(d, bool):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise bad("is not a number")
+        if isinstance(d, int) and not isinstance(value, int):
+            raise bad("is not an integer")
+        v: float | int = float(value) if isinstance(d, float) else int(value)
+        if isinstance(v, float) and not math.isfinite(v):
+            raise bad("is not finite")
+        if (spec.min is not None and v < spec.min) or (spec.max is not None and v > spec.max):
+            raise bad("is out of range")
+        return v
+    if isinstance(d, str):
+        if not isinstance(value, str):
+            raise bad("is not a string")
+        if spec.choices is not None and value not in spec.choices:
+            raise bad("is not allowed")
+        return value
+    if isinstance(d, list):
+        if not isinstance(value, list | tuple):
+            raise bad("is not a list")
+        out = list(value)
+        for x in out:
+            numeric = isinstance(x, int | float) and not isinstance(x, bool)
+            if numeric and ((spec.min is not None and x < spec.min) or (spec.max is not None and x > spec.max)):
+                raise bad(f"has an element {x!r} out of range")
+        return out
+    raise bad("has a spec default of an unsupported type")
+
+
+def validate(specs: Sequence[ParamSpec], values: Mapping[str, Any], where: str = "node") -> dict[str, Value]:
+    """Check ``values`` against ``specs``; return every parameter (defaults filled in).
+
+    Raises :class:`ParameterError` for an unknown name or a value that is not allowed.
+    """
+    by_name = {s.name: s for s in specs}
+    unknown = sorted(set(values) - set(by_name) - BUILTIN_PARAMS)
+    if unknown:
+        raise ParameterError(
+            f"{where}: unknown parameter(s) {', '.join(unknown)}; known: {', '.join(sorted(by_name))}"
+        )
+    out: dict[str, Value] = {}
+    for s in specs:
+        out[s.name] = _coerce(s, values[s.name], where) if s.name in values else s.default
+    return out
+
+
+def declare_params(node: Any, specs: Sequence[ParamSpec]) -> dict[str, Value]:
+    """Declare ``specs`` on an rclpy node, validate their values, and return them by name."""
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+    from rclpy.exceptions import ParameterException
+
+    where = node.get_fully_qualified_name()
+    overrides = getattr(node, "_parameter_overrides", {}) or {}
+    known = {s.name for s in specs}
+    unknown = sorted(k for k in overrides if k not in known and k not in BUILTIN_PARAMS and "." not in k)
+    if unknown:
+        raise ParameterError(f"{where}: unknown parameter(s) {', '.join(unknown)}; known: {', '.join(sorted(known))}")
+    raw: dict[str, Any] = {}
+    for s in specs:
+        bounded = s.min is not None or s.max is not None
+        desc = ParameterDescriptor(
+            description=s.full_description, read_only=s.read_only,
+            additional_constraints=f"allowed: {s.allowed}",
+            dynamic_typing=isinstance(s.default, float),  # accept `10` for a float parameter
+        )
+        if isinstance(s.default, float) and bounded:
+            desc.floating_point_range = [FloatingPointRange(
+                from_value=-1e308 if s.min is None else float(s.min),
+                to_value=1e308 if s.max is None else float(s.max), step=0.0)]
+        elif isinstance(s.default, int) and not isinstance(s.default, bool) and bounded:
+            desc.integer_range = [IntegerRange(
+                from_value=-(2**63) if s.min is None else int(s.min),
+                to_value=2**63 - 1 if s.max is None else int(s.max), step=1)]
+        try:
+            raw[s.name] = node.declare_parameter(s.name, s.default, desc).value
+        except ParameterException as exc:
+            given = overrides[s.name].value if s.name in overrides else s.default
+            raise ParameterError(
+                f"{where}: parameter '{s.name}' = {given!r} is not allowed ({type(exc).__name__}); "
+                f"allowed: {s.allowed}"
+            ) from exc
+    return validate(specs, raw, where)
+
+
+def params_yaml(node_name: str, values: Mapping[str, Any], header: Iterable[str] = ()) -> str:
+    """A ROS 2 parameter file (``<node>: ros__parameters: ...``) with optional comment lines."""
+    lines = [f"# {h}" for h in header]
+    body = yaml.safe_dump({node_name: {"ros__parameters": dict(values)}}, sort_keys=False)
+    return "\n".join([*lines, body]) if lines else body
+
+
+def specs_yaml(node_name: str, specs: Sequence[ParamSpec]) -> str:
+    """The default parameter file of a node, each parameter preceded by its description and range."""
+    out = [f"{node_name}:", "  ros__parameters:"]
+    for s in specs:
+        out.append(f"    # {s.full_description}; allowed: {s.allowed}")
+        out.append("    " + yaml.safe_dump({s.name: s.default}, default_flow_style=True).strip().strip("{}"))
+    return "\n".join(out) + "\n"
