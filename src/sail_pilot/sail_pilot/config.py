@@ -1,0 +1,137 @@
+"""Config dataclasses for every tunable of the pilot core, with units and allowed ranges.
+
+Every field is SI/radians; a plain dict (a parsed mission YAML section) becomes
+a config with :func:`PilotConfig.from_dict`, which also takes ``*_deg`` keys for
+``*_rad`` fields and refuses unknown keys. Values outside their range raise
+:class:`~sail_pilot.errors.PilotConfigError` naming the field, value and range.
+
+The guidance strategies keep their own parameter dataclasses next to their code
+(``sail_pilot.guidance.<name>``); :class:`PilotConfig` holds the strategy name
+and a plain mapping of its parameters, validated against that strategy.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from sail_pilot.errors import PilotConfigError
+from sail_pilot.validation import Validated, choice, flag, from_mapping, param
+
+HALF_PI = math.pi / 2.0
+
+
+@dataclass(frozen=True)
+class WaypointConfig(Validated):
+    """The waypoint validation rule (paper 2: five consecutive GPS fixes inside the radius)."""
+
+    fixes_required: int = param(5, lo=1, hi=1000, integer=True, unit="fixes",
+                                doc="consecutive valid GPS fixes inside the radius that validate a mark")
+    line_crossing: bool = flag(False, doc="also validate when the boat crosses the line through the mark, "
+                                          "perpendicular to the leg")
+    line_half_length_m: float = param(math.inf, lo=0.0, hi=math.inf, unit="m",
+                                      doc="the crossing counts only this close to the mark (inf: any distance)")
+
+
+@dataclass(frozen=True)
+class WindEstimatorConfig(Validated):
+    """True-wind estimation from the vane, the compass and the GPS velocity."""
+
+    source: str = choice("true", ("true", "apparent"),
+                         doc="'true': estimate the true wind; 'apparent': feed the apparent wind straight "
+                             "to guidance as if it were true (paper 2 compares the two)")
+    time_constant_s: float = param(10.0, lo=0.0, hi=3600.0, unit="s",
+                                   doc="first-order low-pass on the wind velocity vector; 0 = no filter")
+    max_gps_age_s: float = param(30.0, lo=0.0, hi=3600.0, unit="s",
+                                 doc="an older GPS velocity is not used (the boat velocity is taken as 0)")
+
+
+@dataclass(frozen=True)
+class SailControllerConfig(Validated):
+    """The sheet: best trim from the polar, else a linear law on the apparent wind angle."""
+
+    use_polar: bool = flag(True, doc="use the polar's best sheet when a polar with sheet data is given")
+    fallback_gain: float = param(0.5, lo=0.0, hi=2.0, unit="rad/rad",
+                                 doc="fallback law: sheet = gain * (|awa| - awa_offset)")
+    fallback_awa_offset_rad: float = param(0.0, lo=0.0, hi=HALF_PI, unit="rad")
+    min_sheet_rad: float = param(0.0, lo=0.0, hi=HALF_PI, unit="rad")
+    max_sheet_rad: float = param(HALF_PI, lo=0.0, hi=HALF_PI, unit="rad")
+    done_sheet_rad: float = param(HALF_PI, lo=0.0, hi=HALF_PI, unit="rad",
+                                  doc="the sheet once the mission is done (eased right out)")
+
+    def check(self) -> None:
+        if self.min_sheet_rad > self.max_sheet_rad:
+            raise PilotConfigError(
+                f"SailControllerConfig.min_sheet_rad = {self.min_sheet_rad:g} is above "
+                f"max_sheet_rad = {self.max_sheet_rad:g}"
+            )
+
+
+@dataclass(frozen=True)
+class HeadingControllerConfig(Validated):
+    """The heading PID (positive rudder turns to port, raising the ENU yaw)."""
+
+    kp: float = param(1.0, lo=0.0, hi=50.0, unit="rad rudder per rad heading error")
+    ki: float = param(0.05, lo=0.0, hi=50.0, unit="rad rudder per rad error per s")
+    kd: float = param(0.5, lo=0.0, hi=50.0, unit="rad rudder per rad/s yaw rate")
+    max_rudder_rad: float = param(math.radians(35.0), lo=0.0, hi=HALF_PI, lo_open=True, unit="rad",
+                                  doc="rudder saturation (the boat's max)")
+    rate_limit_radps: float = param(math.radians(20.0), lo=0.0, hi=100.0, lo_open=True, unit="rad/s",
+                                    doc="largest rudder change per second")
+    antiwindup_gain: float = param(1.0, lo=0.0, hi=100.0, unit="1/s",
+                                   doc="back-calculation gain 1/Tt: bleeds the integrator by (applied - wanted)")
+    gain_scheduling: bool = flag(False, doc="scale the gains by (ref_speed / max(speed, floor)) ** exponent")
+    ref_speed_mps: float = param(2.0, lo=0.0, hi=50.0, lo_open=True, unit="m/s")
+    speed_floor_mps: float = param(0.5, lo=0.0, hi=50.0, lo_open=True, unit="m/s")
+    schedule_exponent: float = param(1.0, lo=0.0, hi=3.0, unit="")
+    nominal_dt_s: float = param(1.0, lo=0.0, hi=60.0, lo_open=True, unit="s",
+                                doc="the step assumed on the first update (then the stamps decide)")
+
+
+@dataclass(frozen=True)
+class TaskPeriods(Validated):
+    """Pilot task periods (paper 2, table 1)."""
+
+    compass_s: float = param(0.5, lo=0.001, hi=3600.0, unit="s")
+    rudder_s: float = param(1.0, lo=0.001, hi=3600.0, unit="s")
+    gps_s: float = param(10.0, lo=0.001, hi=3600.0, unit="s")
+    wind_s: float = param(5.0, lo=0.001, hi=3600.0, unit="s")
+    course_s: float = param(60.0, lo=0.001, hi=86400.0, unit="s")
+    log_s: float = param(5.0, lo=0.001, hi=86400.0, unit="s")
+
+    def as_dict(self) -> dict[str, float]:
+        """Task name -> period, s (names as the pilot's tasks: compass, rudder, gps, wind, course, log)."""
+        return {k[:-2]: v for k, v in self.to_dict().items()}
+
+
+@dataclass(frozen=True)
+class PilotConfig(Validated):
+    """Everything the composed :class:`~sail_pilot.pilot.Pilot` needs."""
+
+    strategy: str = field(default="layline", metadata={"doc": "guidance strategy name (see the registry)"})
+    strategy_params: Mapping[str, Any] = field(default_factory=dict,
+                                               metadata={"doc": "the strategy's own parameters"})
+    waypoints: WaypointConfig = field(default_factory=WaypointConfig, metadata={"nested": WaypointConfig})
+    wind: WindEstimatorConfig = field(default_factory=WindEstimatorConfig, metadata={"nested": WindEstimatorConfig})
+    sail: SailControllerConfig = field(default_factory=SailControllerConfig, metadata={"nested": SailControllerConfig})
+    heading: HeadingControllerConfig = field(default_factory=HeadingControllerConfig, metadata={"nested": HeadingControllerConfig})
+    periods: TaskPeriods = field(default_factory=TaskPeriods, metadata={"nested": TaskPeriods})
+    replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
+                                              "(False: wait for the next course task, as the SeaLeon)")
+    dead_reckoning_max_s: float = param(30.0, lo=0.0, hi=3600.0, unit="s",
+                                        doc="between GPS fixes the position is advanced by the GPS velocity "
+                                            "for at most this long")
+
+    def check(self) -> None:
+        from sail_pilot.guidance import validate_params  # late import: guidance imports config
+
+        if not isinstance(self.strategy_params, Mapping):
+            raise PilotConfigError(f"PilotConfig.strategy_params must be a mapping, got {self.strategy_params!r}")
+        validate_params(self.strategy, self.strategy_params)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any] | None, where: str = "pilot") -> PilotConfig:
+        """Build and validate from a plain mapping (see the module docstring)."""
+        return from_mapping(cls, data, where)
