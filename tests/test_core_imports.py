@@ -22,6 +22,14 @@ CORE_MODULES = [
     "sail_msgs_py.procs",
     "sail_msgs_py.readings",
     "sail_msgs_py.params",
+    # sail_sim sensor emulation
+    "sail_sim.sensors",
+    "sail_sim.sensors.truth",
+    "sail_sim.sensors.gps",
+    "sail_sim.sensors.wind_vane",
+    "sail_sim.sensors.imu",
+    "sail_sim.sensors.water_speed",
+    "sail_sim.sensors.suite",
 ]
 
 

@@ -14,7 +14,6 @@ from collections.abc import Mapping
 from typing import Any, TypeVar
 
 from sail_msgs_py.frames import KNOT_MPS
-
 from sail_sim.sensors.errors import SensorConfigError
 
 C = TypeVar("C")
@@ -25,17 +24,19 @@ EPS_S = 1e-9
 
 def check_range(where: str, name: str, value: float, lo: float, hi: float, unit: str = "") -> None:
     """Raise :class:`SensorConfigError` unless ``lo <= value <= hi`` (and finite)."""
+    u = f" {unit}" if unit else ""
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-        raise SensorConfigError(f"{where}.{name}: {value!r} is not a finite number; allowed: [{lo}, {hi}] {unit}")
+        raise SensorConfigError(f"{where}.{name}: {value!r} is not a finite number; allowed: [{lo}, {hi}]{u}")
     if not lo <= value <= hi:
-        raise SensorConfigError(f"{where}.{name}: {value!r} {unit} is outside the allowed range [{lo}, {hi}] {unit}")
+        raise SensorConfigError(f"{where}.{name}: {value!r}{u} is outside the allowed range [{lo}, {hi}]{u}")
 
 
 def check_positive(where: str, name: str, value: float, hi: float, unit: str = "") -> None:
     """Raise :class:`SensorConfigError` unless ``0 < value <= hi``."""
     check_range(where, name, value, 0.0, hi, unit)
     if value <= 0.0:
-        raise SensorConfigError(f"{where}.{name}: {value!r} {unit} must be > 0 (allowed: (0, {hi}] {unit})")
+        u = f" {unit}" if unit else ""
+        raise SensorConfigError(f"{where}.{name}: {value!r}{u} must be > 0 (allowed: (0, {hi}]{u})")
 
 
 def config_from_dict(cls: type[C], data: Mapping[str, Any] | None, where: str) -> C:
@@ -116,5 +117,5 @@ class SampleClock:
         if t_s < due - EPS_S:
             return False
         # skip any samples the caller stepped over
-        self._k = max(self._k + 1, int(math.floor((t_s - self._t0_s) / self._period_s + EPS_S)) + 1)
+        self._k = max(self._k + 1, math.floor((t_s - self._t0_s) / self._period_s + EPS_S) + 1)
         return True

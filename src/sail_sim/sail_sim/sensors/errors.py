@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from sail_msgs_py.errors import SailbotError
+from sail_sim.errors import SailSimError
 
 
-class SensorError(SailbotError):
+class SensorError(SailSimError):
     """Base class of every error raised by :mod:`sail_sim.sensors`."""
 
 

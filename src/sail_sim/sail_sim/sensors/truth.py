@@ -25,7 +25,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from sail_msgs_py.frames import body_to_world_enu, world_enu_to_body
-
 from sail_sim.sensors.errors import SensorError
 
 

@@ -1,0 +1,162 @@
+"""GPS receiver emulator: WGS-84 fixes with correlated position error, velocity noise, latency, dropouts.
+
+A fix is *stamped* at the instant it is measured (``GpsReading.stamp_s`` = truth time) and becomes
+*available* ``latency_s`` later: :meth:`GpsEmulator.sample` returns it on the first call whose truth
+time is at or past ``stamp_s + latency_s``. Position error is a first-order Gauss-Markov process per
+horizontal axis (stationary 1-sigma ``position_sigma_m``, correlation time ``position_tau_s``; 0 gives
+white noise), as real receivers wander rather than jump. Speed and course over ground come from the
+true velocity over ground plus white noise of ``velocity_sigma_mps`` per axis (so the course is noisy
+at low speed, as on a real receiver). Inside a dropout window no fix is produced (``"silent"``), or a
+fix flagged ``valid=False`` with NaN position and velocity is produced (``"invalid"``, like an RMC
+sentence with status V). No rclpy import.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from sail_msgs_py.geo import MODELS, enu_to_latlon
+from sail_msgs_py.readings import GpsReading
+from sail_sim.sensors.base import EPS_S, SampleClock, check_positive, check_range
+from sail_sim.sensors.errors import SensorConfigError
+from sail_sim.sensors.truth import TruthSample
+
+DROPOUT_MODES = ("silent", "invalid")
+
+
+@dataclass(frozen=True)
+class GpsConfig:
+    """GPS emulation settings (SI)."""
+
+    rate_hz: float = 1.0
+    """Fix rate, Hz, in (0, 50]."""
+    latency_s: float = 0.0
+    """Delay from measurement to availability, s, in [0, 10]."""
+    position_sigma_m: float = 2.5
+    """Stationary 1-sigma position error of each horizontal axis (east, north), m, in [0, 1000]."""
+    position_tau_s: float = 60.0
+    """Correlation time of the position error, s, in [0, 86400]; 0 = white noise."""
+    velocity_sigma_mps: float = 0.05
+    """1-sigma white noise on each horizontal velocity component, m/s, in [0, 10]."""
+    dropouts: tuple[tuple[float, float], ...] = ()
+    """Windows ``(start_s, end_s)``: fixes measured in ``start_s <= t < end_s`` are lost."""
+    dropout_mode: Literal["silent", "invalid"] = "silent"
+    """``silent``: no reading in a dropout; ``invalid``: a reading with ``valid=False`` and NaN values."""
+    geo_model: str = "wgs84"
+    """Lat/lon conversion of :mod:`sail_msgs_py.geo`: ``wgs84`` or ``sphere`` (the papers' formula)."""
+
+    def __post_init__(self) -> None:
+        w = "gps"
+        check_positive(w, "rate_hz", self.rate_hz, 50.0, "Hz")
+        check_range(w, "latency_s", self.latency_s, 0.0, 10.0, "s")
+        check_range(w, "position_sigma_m", self.position_sigma_m, 0.0, 1000.0, "m")
+        check_range(w, "position_tau_s", self.position_tau_s, 0.0, 86400.0, "s")
+        check_range(w, "velocity_sigma_mps", self.velocity_sigma_mps, 0.0, 10.0, "m/s")
+        if self.dropout_mode not in DROPOUT_MODES:
+            raise SensorConfigError(
+                f"gps.dropout_mode: {self.dropout_mode!r} is unknown; allowed: {', '.join(DROPOUT_MODES)}"
+            )
+        if self.geo_model not in MODELS:
+            raise SensorConfigError(f"gps.geo_model: {self.geo_model!r} is unknown; allowed: {', '.join(MODELS)}")
+        windows = []
+        for i, win in enumerate(self.dropouts):
+            try:
+                start_s, end_s = (float(x) for x in win)
+            except (TypeError, ValueError):
+                raise SensorConfigError(
+                    f"gps.dropouts[{i}]: {win!r} is not a [start_s, end_s] pair of numbers"
+                ) from None
+            if not (math.isfinite(start_s) and math.isfinite(end_s)) or end_s <= start_s:
+                raise SensorConfigError(f"gps.dropouts[{i}]: {win!r} needs finite start_s < end_s")
+            windows.append((start_s, end_s))
+        object.__setattr__(self, "dropouts", tuple(sorted(windows)))
+
+    def in_dropout(self, t_s: float) -> bool:
+        """True when a fix measured at ``t_s`` is lost."""
+        return any(a <= t_s < b for a, b in self.dropouts)
+
+
+class GpsEmulator:
+    """A seeded GPS receiver at the mission origin (``origin_lat_deg``, ``origin_lon_deg``)."""
+
+    def __init__(
+        self, config: GpsConfig, origin_lat_deg: float, origin_lon_deg: float, rng: np.random.Generator
+    ) -> None:
+        self.config = config
+        self.origin_lat_deg = float(origin_lat_deg)
+        self.origin_lon_deg = float(origin_lon_deg)
+        self._rng = rng
+        self._clock = SampleClock(config.rate_hz)
+        self._pending: deque[GpsReading] = deque()
+        self._err_m: tuple[float, float] | None = None
+        self._err_t_s = 0.0
+        self.fixes_measured = 0
+        self.fixes_lost = 0
+
+    def next_event_s(self) -> float:
+        """The earliest truth time at which :meth:`sample` may return something, s."""
+        nxt = self._clock.next_due_s()
+        if self._pending:
+            nxt = min(nxt, self._pending[0].stamp_s + self.config.latency_s)
+        return nxt
+
+    def _position_error(self, t_s: float) -> tuple[float, float]:
+        sigma = self.config.position_sigma_m
+        if sigma == 0.0:
+            return 0.0, 0.0
+        tau = self.config.position_tau_s
+        w = self._rng.standard_normal(2)
+        if self._err_m is None or tau == 0.0:
+            err = (sigma * float(w[0]), sigma * float(w[1]))
+        else:
+            a = math.exp(-max(t_s - self._err_t_s, 0.0) / tau)
+            b = sigma * math.sqrt(max(1.0 - a * a, 0.0))
+            err = (a * self._err_m[0] + b * float(w[0]), a * self._err_m[1] + b * float(w[1]))
+        self._err_m, self._err_t_s = err, t_s
+        return err
+
+    def _measure(self, truth: TruthSample) -> GpsReading | None:
+        cfg = self.config
+        t = truth.t_s
+        self.fixes_measured += 1
+        # the error process keeps running through dropouts, as the receiver's does
+        de, dn = self._position_error(t)
+        if cfg.in_dropout(t):
+            self.fixes_lost += 1
+            if cfg.dropout_mode == "silent":
+                return None
+            nan = math.nan
+            return GpsReading(t, nan, nan, nan, nan, valid=False, horizontal_sigma_m=cfg.position_sigma_m)
+        lat, lon = enu_to_latlon(
+            truth.east_m + de, truth.north_m + dn, self.origin_lat_deg, self.origin_lon_deg, cfg.geo_model
+        )
+        ve, vn = truth.vel_ground_enu_mps
+        if cfg.velocity_sigma_mps > 0.0:
+            nv = self._rng.standard_normal(2) * cfg.velocity_sigma_mps
+            ve, vn = ve + float(nv[0]), vn + float(nv[1])
+        sog = math.hypot(ve, vn)
+        cog = math.atan2(vn, ve) if sog > 0.0 else truth.yaw_enu_rad
+        cog = (cog + math.pi) % (2.0 * math.pi) - math.pi
+        return GpsReading(t, float(lat), float(lon), sog, cog, valid=True, horizontal_sigma_m=cfg.position_sigma_m)
+
+    def sample(self, truth: TruthSample) -> GpsReading | None:
+        """The newest fix that became available by ``truth.t_s``, or None.
+
+        Takes a measurement when one is due. With latency, fixes are released in stamp order;
+        if several become available in one call (caller steps coarser than the rate) the newest
+        is returned and the older ones are dropped.
+        """
+        if self._clock.take(truth.t_s):
+            reading = self._measure(truth)
+            if reading is not None:
+                self._pending.append(reading)
+        out = None
+        ready_s = truth.t_s + EPS_S - self.config.latency_s
+        while self._pending and self._pending[0].stamp_s <= ready_s:
+            out = self._pending.popleft()
+        return out
