@@ -22,6 +22,7 @@ CORE_MODULES = [
     "sail_msgs_py.procs",
     "sail_msgs_py.readings",
     "sail_msgs_py.params",
+    "sail_msgs_py.msgconv",
     # sail_sim sensor emulation
     "sail_sim.sensors",
     "sail_sim.sensors.truth",

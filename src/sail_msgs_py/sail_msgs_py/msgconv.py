@@ -1,0 +1,187 @@
+"""Conversions between sailbot's domain values and the standard ROS messages of DESIGN section 4.
+
+``*_msg(...)`` functions build rclpy messages (their message packages are
+imported lazily, so importing this module does not import rclpy). ``*_from_msg``
+functions only read attributes, so they work on rclpy messages and on the
+messages that ``rosbags`` deserialises alike (bag analysis uses them too).
+
+Conventions (REP-103, REP-145, nmea_navsat_driver):
+
+- ``/gps/fix`` NavSatFix: status FIX (0) when valid, NO_FIX (-1) otherwise; a
+  diagonal position covariance from the reading's 1-sigma horizontal error.
+- ``/gps/vel`` TwistStamped: ``linear.x`` east, ``linear.y`` north, m/s.
+- ``/wind/apparent`` Vector3Stamped in ``base_link`` (FLU): the apparent air velocity.
+- ``/imu/data`` Imu: orientation in ENU; an unknown angular velocity or linear
+  acceleration has ``covariance[0] = -1``.
+- ``/speed/water`` TwistStamped in ``base_link``: ``linear.x`` speed through water.
+- ``/mission/waypoints`` Path in ``map``: one pose per mark (ENU metres).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from sail_msgs_py.frames import quaternion_from_rpy, rpy_from_quaternion
+from sail_msgs_py.readings import GpsReading, ImuReading, WaterSpeedReading, WindReading
+from sail_msgs_py.topics import FRAME_BASE_LINK, FRAME_MAP
+
+NAVSAT_STATUS_NO_FIX = -1
+NAVSAT_STATUS_FIX = 0
+NAVSAT_SERVICE_GPS = 1
+COVARIANCE_TYPE_DIAGONAL_KNOWN = 2
+UNKNOWN_COVARIANCE = [-1.0] + [0.0] * 8
+"""REP-145: a field that the sensor does not provide."""
+
+
+def stamp_to_s(stamp: Any) -> float:
+    """A ``builtin_interfaces/Time`` to seconds (float)."""
+    return float(stamp.sec) + float(stamp.nanosec) * 1e-9
+
+
+def _set_stamp(header: Any, t_s: float, frame_id: str) -> None:
+    ns = max(0, round(t_s * 1e9))
+    header.stamp.sec = ns // 1_000_000_000
+    header.stamp.nanosec = ns % 1_000_000_000
+    header.frame_id = frame_id
+
+
+def time_msg(t_s: float) -> Any:
+    """A ``builtin_interfaces/Time`` for ``t_s`` seconds."""
+    from builtin_interfaces.msg import Time
+
+    ns = max(0, round(t_s * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def gps_fix_msg(r: GpsReading, frame_id: str = "gps", altitude_m: float = 0.0) -> Any:
+    from sensor_msgs.msg import NavSatFix, NavSatStatus
+
+    m = NavSatFix()
+    _set_stamp(m.header, r.stamp_s, frame_id)
+    m.status = NavSatStatus(status=NAVSAT_STATUS_FIX if r.valid else NAVSAT_STATUS_NO_FIX,
+                            service=NAVSAT_SERVICE_GPS)
+    m.latitude, m.longitude, m.altitude = float(r.lat_deg), float(r.lon_deg), float(altitude_m)
+    var_h = float(r.horizontal_sigma_m) ** 2
+    m.position_covariance = [var_h, 0.0, 0.0, 0.0, var_h, 0.0, 0.0, 0.0, 4.0 * var_h]
+    m.position_covariance_type = COVARIANCE_TYPE_DIAGONAL_KNOWN
+    return m
+
+
+def gps_vel_msg(r: GpsReading, frame_id: str = "gps") -> Any:
+    from geometry_msgs.msg import TwistStamped
+
+    m = TwistStamped()
+    _set_stamp(m.header, r.stamp_s, frame_id)
+    m.twist.linear.x, m.twist.linear.y = (float(v) for v in r.vel_enu_mps)
+    return m
+
+
+def gps_reading_from_msgs(fix: Any, vel: Any | None = None) -> GpsReading:
+    """A :class:`GpsReading` from a NavSatFix and (optionally) the matching ``/gps/vel``."""
+    ve = float(vel.twist.linear.x) if vel is not None else 0.0
+    vn = float(vel.twist.linear.y) if vel is not None else 0.0
+    cov = list(fix.position_covariance)
+    sigma = math.sqrt(cov[0]) if cov and cov[0] > 0 else 2.5
+    return GpsReading(
+        stamp_s=stamp_to_s(fix.header.stamp), lat_deg=float(fix.latitude), lon_deg=float(fix.longitude),
+        sog_mps=math.hypot(ve, vn), cog_enu_rad=math.atan2(vn, ve),
+        valid=int(fix.status.status) >= NAVSAT_STATUS_FIX and math.isfinite(fix.latitude),
+        horizontal_sigma_m=sigma,
+    )
+
+
+def wind_msg(r: WindReading, frame_id: str = FRAME_BASE_LINK) -> Any:
+    from geometry_msgs.msg import Vector3Stamped
+
+    m = Vector3Stamped()
+    _set_stamp(m.header, r.stamp_s, frame_id)
+    m.vector.x, m.vector.y = (float(v) for v in r.velocity_flu_mps)
+    return m
+
+
+def wind_reading_from_msg(m: Any) -> WindReading:
+    return WindReading.from_velocity_flu(stamp_to_s(m.header.stamp), float(m.vector.x), float(m.vector.y))
+
+
+def vector3_stamped_msg(t_s: float, x: float, y: float, z: float = 0.0, frame_id: str = FRAME_MAP) -> Any:
+    from geometry_msgs.msg import Vector3Stamped
+
+    m = Vector3Stamped()
+    _set_stamp(m.header, t_s, frame_id)
+    m.vector.x, m.vector.y, m.vector.z = float(x), float(y), float(z)
+    return m
+
+
+def imu_msg(r: ImuReading, frame_id: str = FRAME_BASE_LINK, roll_pitch_sigma_rad: float = math.radians(1.0)) -> Any:
+    from sensor_msgs.msg import Imu
+
+    m = Imu()
+    _set_stamp(m.header, r.stamp_s, frame_id)
+    qx, qy, qz, qw = quaternion_from_rpy(r.roll_rad, r.pitch_rad, r.yaw_enu_rad)
+    m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w = qx, qy, qz, qw
+    rp = roll_pitch_sigma_rad**2
+    m.orientation_covariance = [rp, 0.0, 0.0, 0.0, rp, 0.0, 0.0, 0.0, float(r.yaw_sigma_rad) ** 2]
+    if r.gyro_flu_radps is None:
+        m.angular_velocity_covariance = list(UNKNOWN_COVARIANCE)
+    else:
+        m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = (float(v) for v in r.gyro_flu_radps)
+    if r.accel_flu_mps2 is None:
+        m.linear_acceleration_covariance = list(UNKNOWN_COVARIANCE)
+    else:
+        m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = (
+            float(v) for v in r.accel_flu_mps2)
+    return m
+
+
+def imu_reading_from_msg(m: Any) -> ImuReading:
+    o = m.orientation
+    roll, pitch, yaw = rpy_from_quaternion(o.x, o.y, o.z, o.w)
+    gyro = None if m.angular_velocity_covariance[0] == -1 else (
+        float(m.angular_velocity.x), float(m.angular_velocity.y), float(m.angular_velocity.z))
+    acc = None if m.linear_acceleration_covariance[0] == -1 else (
+        float(m.linear_acceleration.x), float(m.linear_acceleration.y), float(m.linear_acceleration.z))
+    yaw_var = float(m.orientation_covariance[8])
+    return ImuReading(stamp_s=stamp_to_s(m.header.stamp), yaw_enu_rad=float(yaw), pitch_rad=float(pitch),
+                      roll_rad=float(roll), gyro_flu_radps=gyro, accel_flu_mps2=acc,
+                      yaw_sigma_rad=math.sqrt(yaw_var) if yaw_var > 0 else math.radians(2.0))
+
+
+def water_speed_msg(r: WaterSpeedReading, frame_id: str = FRAME_BASE_LINK) -> Any:
+    from geometry_msgs.msg import TwistStamped
+
+    m = TwistStamped()
+    _set_stamp(m.header, r.stamp_s, frame_id)
+    m.twist.linear.x = float(r.speed_mps) if r.valid else float("nan")
+    return m
+
+
+def water_speed_from_msg(m: Any) -> WaterSpeedReading:
+    v = float(m.twist.linear.x)
+    return WaterSpeedReading(stamp_s=stamp_to_s(m.header.stamp), speed_mps=v if math.isfinite(v) else 0.0,
+                             valid=math.isfinite(v))
+
+
+def path_msg(t_s: float, marks_enu_m: Sequence[tuple[float, float]], frame_id: str = FRAME_MAP) -> Any:
+    """A ``nav_msgs/Path`` of mission marks (east, north in metres); each pose faces the next mark."""
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Path
+
+    m = Path()
+    _set_stamp(m.header, t_s, frame_id)
+    for i, (e, n) in enumerate(marks_enu_m):
+        p = PoseStamped()
+        _set_stamp(p.header, t_s, frame_id)
+        p.pose.position.x, p.pose.position.y = float(e), float(n)
+        nxt = marks_enu_m[i + 1] if i + 1 < len(marks_enu_m) else None
+        yaw = math.atan2(nxt[1] - n, nxt[0] - e) if nxt is not None else 0.0
+        _, _, qz, qw = quaternion_from_rpy(0.0, 0.0, yaw)
+        p.pose.orientation.z, p.pose.orientation.w = qz, qw
+        m.poses.append(p)
+    return m
+
+
+def marks_from_path(m: Any) -> list[tuple[float, float]]:
+    """Mission marks (east, north in metres) from a ``nav_msgs/Path``."""
+    return [(float(p.pose.position.x), float(p.pose.position.y)) for p in m.poses]

@@ -1,0 +1,94 @@
+"""Domain readings <-> ROS messages, with rclpy messages and with rosbags-deserialised ones."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sail_msgs_py import msgconv as mc
+from sail_msgs_py.readings import GpsReading, ImuReading, WaterSpeedReading, WindReading
+
+ang = st.floats(-math.pi + 1e-6, math.pi - 1e-6)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(-80, 80), st.floats(-179, 179), st.floats(0, 20), ang, st.floats(0, 1e6))
+def test_gps_round_trip(lat: float, lon: float, sog: float, cog: float, t: float) -> None:
+    r = GpsReading(t, lat, lon, sog, cog, True, 3.0)
+    back = mc.gps_reading_from_msgs(mc.gps_fix_msg(r), mc.gps_vel_msg(r))
+    assert back.lat_deg == lat and back.lon_deg == lon and back.valid
+    assert back.stamp_s == pytest.approx(t, abs=1e-9)
+    assert back.sog_mps == pytest.approx(sog, abs=1e-9)
+    if sog > 1e-6:
+        assert math.isclose(math.cos(back.cog_enu_rad - cog), 1.0, abs_tol=1e-9)
+    assert back.horizontal_sigma_m == pytest.approx(3.0)
+
+
+def test_gps_fix_fields() -> None:
+    r = GpsReading(12.5, 52.0, 5.0, 2.0, math.pi / 2, False, 2.0)
+    fix = mc.gps_fix_msg(r)
+    assert fix.status.status == mc.NAVSAT_STATUS_NO_FIX
+    assert fix.position_covariance_type == mc.COVARIANCE_TYPE_DIAGONAL_KNOWN
+    assert fix.position_covariance[0] == pytest.approx(4.0)
+    vel = mc.gps_vel_msg(r)  # moving north: linear.y
+    assert vel.twist.linear.x == pytest.approx(0.0, abs=1e-12) and vel.twist.linear.y == pytest.approx(2.0)
+    assert (fix.header.stamp.sec, fix.header.stamp.nanosec) == (12, 500_000_000)
+
+
+@given(ang, st.floats(0.1, 40))
+def test_wind_round_trip(awa: float, aws: float) -> None:
+    back = mc.wind_reading_from_msg(mc.wind_msg(WindReading(1.0, awa, aws)))
+    assert back.aws_mps == pytest.approx(aws)
+    assert math.isclose(math.cos(back.awa_rad - awa), 1.0, abs_tol=1e-9)
+
+
+def test_wind_vector_is_where_the_air_goes() -> None:
+    # Head to wind (awa 0): the air moves aft, -x in FLU. Wind over the port bow: air moves to starboard (-y).
+    m = mc.wind_msg(WindReading(0.0, 0.0, 5.0))
+    assert (m.vector.x, m.vector.y) == pytest.approx((-5.0, 0.0))
+    m = mc.wind_msg(WindReading(0.0, math.pi / 2, 5.0))
+    assert m.vector.y == pytest.approx(-5.0) and m.header.frame_id == "base_link"
+
+
+@given(st.floats(-1.0, 1.0), st.floats(-0.5, 0.5), ang)
+def test_imu_round_trip_and_rep145(roll: float, pitch: float, yaw: float) -> None:
+    m = mc.imu_msg(ImuReading(3.0, yaw, pitch, roll))
+    assert m.angular_velocity_covariance[0] == -1 and m.linear_acceleration_covariance[0] == -1
+    back = mc.imu_reading_from_msg(m)
+    assert back.gyro_flu_radps is None and back.accel_flu_mps2 is None
+    assert back.roll_rad == pytest.approx(roll, abs=1e-9) and back.pitch_rad == pytest.approx(pitch, abs=1e-9)
+    assert math.isclose(math.cos(back.yaw_enu_rad - yaw), 1.0, abs_tol=1e-9)
+
+
+def test_imu_with_rates() -> None:
+    m = mc.imu_msg(ImuReading(0.0, 0.1, gyro_flu_radps=(0.0, 0.0, 0.2), accel_flu_mps2=(0.1, 0.0, 9.8)))
+    assert m.angular_velocity.z == pytest.approx(0.2) and m.angular_velocity_covariance[0] != -1
+    assert mc.imu_reading_from_msg(m).accel_flu_mps2 == pytest.approx((0.1, 0.0, 9.8))
+
+
+def test_water_speed_and_path() -> None:
+    assert mc.water_speed_from_msg(mc.water_speed_msg(WaterSpeedReading(1.0, 2.5))).speed_mps == pytest.approx(2.5)
+    stalled = mc.water_speed_from_msg(mc.water_speed_msg(WaterSpeedReading(1.0, 0.0, valid=False)))
+    assert not stalled.valid
+    marks = [(0.0, 0.0), (100.0, 0.0), (100.0, 100.0)]
+    p = mc.path_msg(0.0, marks)
+    assert mc.marks_from_path(p) == marks and p.header.frame_id == "map"
+    assert p.poses[0].pose.orientation.w == pytest.approx(1.0)  # faces east, towards the next mark
+
+
+def test_from_msg_functions_accept_rosbags_messages() -> None:
+    """Bag analysis reads messages deserialised by rosbags, not rclpy classes."""
+    from rclpy.serialization import serialize_message
+    from rosbags.typesys import Stores, get_typestore
+
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    r = GpsReading(5.0, 52.1, 5.2, 1.5, 0.3)
+    fix = ts.deserialize_cdr(serialize_message(mc.gps_fix_msg(r)), "sensor_msgs/msg/NavSatFix")
+    vel = ts.deserialize_cdr(serialize_message(mc.gps_vel_msg(r)), "geometry_msgs/msg/TwistStamped")
+    back = mc.gps_reading_from_msgs(fix, vel)
+    assert back.lat_deg == 52.1 and back.sog_mps == pytest.approx(1.5)
+    imu = ts.deserialize_cdr(serialize_message(mc.imu_msg(ImuReading(1.0, 0.4))), "sensor_msgs/msg/Imu")
+    assert mc.imu_reading_from_msg(imu).yaw_enu_rad == pytest.approx(0.4)
