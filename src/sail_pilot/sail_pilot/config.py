@@ -116,7 +116,8 @@ class PilotConfig(Validated):
     waypoints: WaypointConfig = field(default_factory=WaypointConfig, metadata={"nested": WaypointConfig})
     wind: WindEstimatorConfig = field(default_factory=WindEstimatorConfig, metadata={"nested": WindEstimatorConfig})
     sail: SailControllerConfig = field(default_factory=SailControllerConfig, metadata={"nested": SailControllerConfig})
-    heading: HeadingControllerConfig = field(default_factory=HeadingControllerConfig, metadata={"nested": HeadingControllerConfig})
+    heading: HeadingControllerConfig = field(default_factory=HeadingControllerConfig,
+                                             metadata={"nested": HeadingControllerConfig})
     periods: TaskPeriods = field(default_factory=TaskPeriods, metadata={"nested": TaskPeriods})
     replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
                                               "(False: wait for the next course task, as the SeaLeon)")
