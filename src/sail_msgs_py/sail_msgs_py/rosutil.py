@@ -9,7 +9,8 @@ gives the ros2/examples shape on Jazzy too::
 :func:`spin_node` builds the node, spins it, turns Ctrl-C and an external
 shutdown into a clean exit (code 0), and a :class:`~sail_msgs_py.errors.SailbotError`
 raised while building the node (a bad parameter, a missing boat file) into a
-one-line error on stderr and exit code 2.
+one-line error on stderr and exit code 2. Once the node is built it logs
+``node ready`` (:data:`READY_MESSAGE`), which launchers wait for.
 """
 
 from __future__ import annotations
@@ -22,6 +23,9 @@ from typing import Any
 from sail_msgs_py.errors import SailbotError
 
 EXIT_BAD_PARAMETER = 2
+READY_MESSAGE = "node ready"
+"""Logged by :func:`spin_node` once the node is built; launchers wait for it."""
+READY_PATTERN = r"\bnode ready\b"
 
 
 @contextlib.contextmanager
@@ -52,6 +56,7 @@ def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> 
             except SailbotError as exc:
                 print(f"error: {exc}", file=sys.stderr, flush=True)
                 return EXIT_BAD_PARAMETER
+            node.get_logger().info(READY_MESSAGE)
             rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -1,0 +1,56 @@
+"""GraphLaunch with real node processes: parameter files, readiness, death detection, ordered stop."""
+
+from __future__ import annotations
+
+import signal
+from pathlib import Path
+
+import pytest
+import yaml
+
+from sail_bringup.errors import BringupError
+from sail_bringup.launch import GraphLaunch, NodeDiedError, NodeSpec
+from sail_msgs_py.rosutil import READY_PATTERN
+
+
+def specs() -> list[NodeSpec]:
+    return [
+        NodeSpec("talker_a", "sail_bringup.selftest", {}, extra_args=["pub", "launch_test_a"]),
+        NodeSpec("talker_b", "sail_bringup.selftest", {}, extra_args=["pub", "launch_test_b"], namespace="/boat2"),
+    ]
+
+
+def test_param_files_nodes_and_ordered_stop(tmp_path: Path) -> None:
+    with GraphLaunch(tmp_path, specs()) as g:
+        files = g.write_param_files()
+        doc = yaml.safe_load(files["talker_a"].read_text())
+        assert doc == {"talker_a": {"ros__parameters": {"use_sim_time": True}}}
+        assert "Reproduce: python -m sail_bringup.selftest" in files["talker_a"].read_text()
+        g.start()
+        g.wait_for_logs({"talker_a": READY_PATTERN, "talker_b": READY_PATTERN}, timeout_s=20)
+        assert sorted(g.alive()) == ["talker_a", "talker_b"]
+        g.check_alive()
+        codes = g.stop(order=["talker_a"])
+        assert list(codes) == ["talker_a", "talker_b"]
+        assert g.alive() == []
+        assert all(c == 0 for c in codes.values()), codes  # SIGINT is a clean exit for spin_node
+
+
+def test_a_dead_node_is_named_with_its_log(tmp_path: Path) -> None:
+    with GraphLaunch(tmp_path, specs()) as g:
+        g.start()
+        g.procs["talker_b"].signal(signal.SIGKILL)
+        g.procs["talker_b"].wait(10)
+        with pytest.raises(NodeDiedError, match=r"node 'talker_b' exited with code -9") as info:
+            g.check_alive()
+        assert info.value.name == "talker_b"
+    assert g.alive() == []
+
+
+def test_readiness_timeout_and_duplicates(tmp_path: Path) -> None:
+    with GraphLaunch(tmp_path, specs()[:1]) as g:
+        g.start()
+        with pytest.raises(BringupError, match="nodes not ready after 1 s: talker_a"):
+            g.wait_for_logs({"talker_a": "this never appears"}, timeout_s=1.0)
+    with pytest.raises(BringupError, match="duplicate node names: talker_a"):
+        GraphLaunch(tmp_path, [specs()[0], specs()[0]])
