@@ -31,6 +31,11 @@ CORE_MODULES = [
     "sail_sim.sensors.imu",
     "sail_sim.sensors.water_speed",
     "sail_sim.sensors.suite",
+    # sail_bringup mission format
+    "sail_bringup.mission",
+    "sail_bringup.mission.loader",
+    "sail_bringup.mission.overrides",
+    "sail_bringup.mission.model",
 ]
 
 
