@@ -1,0 +1,55 @@
+"""Sail controller: the sheet limit (rad, in [0, pi/2]) from the polar's best trim, or a fallback law.
+
+With a polar that has sheet data (``polar.json``), the sheet is the polar's
+best trim interpolated at (TWS, |TWA|) (paper 1: "a comparison between the wind
+conditions and the sailboat's orientation with the data from the VPP").
+Without one, or where the VPP did not converge, the fallback law on the
+apparent wind angle is used (ease the sheet as the wind goes aft)::
+
+    sheet = clip(gain * (|awa| - awa_offset), min_sheet, max_sheet)
+
+with gain 0.5 by default: the classic "boom at half the apparent wind angle".
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from sail_pilot.config import SailControllerConfig
+from sail_pilot.polar import Polar
+
+
+@dataclass(frozen=True, slots=True)
+class SheetCommand:
+    """A sheet limit (rad) and where it came from (``"polar"`` or ``"fallback"``)."""
+
+    sheet_rad: float
+    source: str
+
+
+class SailController:
+    """See the module docstring."""
+
+    def __init__(self, config: SailControllerConfig | None = None, polar: Polar | None = None) -> None:
+        self.config = config or SailControllerConfig()
+        self.polar = polar
+
+    def _clip(self, x: float) -> float:
+        c = self.config
+        return min(max(x, c.min_sheet_rad), c.max_sheet_rad)
+
+    def fallback_rad(self, awa_rad: float) -> float:
+        """The fallback law on the apparent wind angle (rad, sign ignored)."""
+        c = self.config
+        return self._clip(c.fallback_gain * (abs(awa_rad) - c.fallback_awa_offset_rad))
+
+    def command(self, tws_mps: float | None, twa_rad: float | None, awa_rad: float) -> SheetCommand:
+        """The sheet for the wind now: TWS m/s and TWA rad (true, may be None) and AWA rad (apparent)."""
+        c = self.config
+        if c.use_polar and self.polar is not None and self.polar.has_sheet and tws_mps is not None \
+                and twa_rad is not None:
+            s = self.polar.sheet_rad(tws_mps, twa_rad)
+            if math.isfinite(s):
+                return SheetCommand(self._clip(s), "polar")
+        return SheetCommand(self.fallback_rad(awa_rad), "fallback")
