@@ -23,6 +23,8 @@ CORE_MODULES = [
     "sail_msgs_py.readings",
     "sail_msgs_py.params",
     "sail_msgs_py.msgconv",
+    "sail_sim.nodes.sensor_params",
+    "sail_sim.nodes.truth_tracker",
     # sail_sim sensor emulation
     "sail_sim.sensors",
     "sail_sim.sensors.truth",

@@ -21,7 +21,10 @@ setup(
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
-
+            "gps_node = sail_sim.nodes.gps_node:main",
+            "wind_vane_node = sail_sim.nodes.wind_vane_node:main",
+            "imu_node = sail_sim.nodes.imu_node:main",
+            "water_speed_node = sail_sim.nodes.water_speed_node:main",
         ],
     },
 )

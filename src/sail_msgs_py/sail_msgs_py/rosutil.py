@@ -68,3 +68,51 @@ def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> 
                     close()
                 node.destroy_node()
     return 0
+
+
+class Probe:
+    """An in-process rclpy node for tests and tools: publish, collect messages, spin until a condition.
+
+    Use inside :func:`ros_session`::
+
+        with ros_session([]):
+            probe = Probe("probe")
+            fixes = probe.collect(topics.GPS_FIX)
+            assert probe.spin_until(lambda: len(fixes) >= 3, timeout_s=10)
+            probe.close()
+    """
+
+    def __init__(self, name: str = "sailbot_probe") -> None:
+        import rclpy
+
+        self.node = rclpy.create_node(name)
+
+    def publisher(self, topic: Any, qos: Any = None) -> Any:
+        """A publisher for a :class:`sail_msgs_py.topics.Topic` (its contract QoS unless ``qos`` is given)."""
+        return self.node.create_publisher(topic.msg_class(), topic.relative, qos or topic.qos.to_rclpy())
+
+    def collect(self, topic: Any, qos: Any = None) -> list[Any]:
+        """Subscribe to ``topic`` and return the (live) list its messages are appended to."""
+        got: list[Any] = []
+        self.node.create_subscription(topic.msg_class(), topic.relative, got.append, qos or topic.qos.to_rclpy())
+        return got
+
+    def spin_until(self, predicate: Callable[[], bool], timeout_s: float, step_s: float = 0.02) -> bool:
+        """Spin until ``predicate()`` is true (returns True) or ``timeout_s`` passes (returns False)."""
+        import time
+
+        import rclpy
+
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            if time.monotonic() > deadline:
+                return False
+            rclpy.spin_once(self.node, timeout_sec=step_s)
+        return True
+
+    def spin_for(self, duration_s: float) -> None:
+        """Spin for ``duration_s`` seconds."""
+        self.spin_until(lambda: False, duration_s)
+
+    def close(self) -> None:
+        self.node.destroy_node()

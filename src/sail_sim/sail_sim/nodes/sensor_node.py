@@ -1,0 +1,94 @@
+"""The sensor-emulator nodes: gps_node, wind_vane_node, imu_node and water_speed_node.
+
+Each subscribes to the simulator's ground truth (``/sim/odom``,
+``/sim/true_wind``, ``/sim/current``), gives it to its emulator core from
+``sail_sim.sensors`` (which decides, on the simulation clock, when a reading
+is due, adds noise, latency and dropouts), and publishes what comes out on the
+contract topic with the sensor-data QoS. Parameters: ``sensor_params.py``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from rclpy.node import Node
+
+from sail_msgs_py import msgconv, topics
+from sail_msgs_py.frames import rpy_from_quaternion
+from sail_msgs_py.params import declare_params
+from sail_msgs_py.rosutil import spin_node
+from sail_sim.nodes.sensor_params import COMMON, SENSOR_SPECS, core_config_dict
+from sail_sim.nodes.truth_tracker import TruthTracker
+from sail_sim.sensors.suite import SensorSuite, SensorSuiteConfig
+
+
+@dataclass(frozen=True)
+class SensorKind:
+    """What distinguishes one emulator node from another."""
+
+    key: str
+    topics: tuple[topics.Topic, ...]
+    frame_id: str
+    to_msgs: Callable[[Any, str], list[Any]]
+    emulator: Callable[[SensorSuite], Any]
+
+
+KINDS: dict[str, SensorKind] = {
+    "gps": SensorKind("gps", (topics.GPS_FIX, topics.GPS_VEL), "gps",
+                      lambda r, f: [msgconv.gps_fix_msg(r, f), msgconv.gps_vel_msg(r, f)], lambda s: s.gps),
+    "wind_vane": SensorKind("wind_vane", (topics.WIND_APPARENT,), topics.FRAME_BASE_LINK,
+                            lambda r, f: [msgconv.wind_msg(r, f)], lambda s: s.wind_vane),
+    "imu": SensorKind("imu", (topics.IMU_DATA,), topics.FRAME_BASE_LINK,
+                      lambda r, f: [msgconv.imu_msg(r, f)], lambda s: s.imu),
+    "water_speed": SensorKind("water_speed", (topics.SPEED_WATER,), topics.FRAME_BASE_LINK,
+                              lambda r, f: [msgconv.water_speed_msg(r, f)], lambda s: s.water_speed),
+}
+
+
+class SensorEmulatorNode(Node):
+    """One emulated sensor, driven by the simulator's ground truth (see the module docstring)."""
+
+    def __init__(self, kind: SensorKind) -> None:
+        super().__init__(f"{kind.key}_node")
+        self.kind = kind
+        values = declare_params(self, COMMON + SENSOR_SPECS[kind.key])
+        suite_cfg = SensorSuiteConfig.from_dict({kind.key: core_config_dict(kind.key, values)},
+                                                where=f"{self.get_fully_qualified_name()} parameters")
+        suite = SensorSuite(suite_cfg, float(values.get("origin_lat_deg", 0.0)),
+                            float(values.get("origin_lon_deg", 0.0)), int(values["seed"]), int(values["boat_index"]))
+        self.emulator = kind.emulator(suite)
+        self.frame_id = str(values["frame_id"]) or kind.frame_id
+        self.tracker = TruthTracker()
+        self.pubs = [self.create_publisher(t.msg_class(), t.relative, t.qos.to_rclpy()) for t in kind.topics]
+        self.published = 0
+        sim = topics.SIM_ODOM
+        self.create_subscription(sim.msg_class(), sim.relative, self._on_odom, sim.qos.to_rclpy())
+        for t, attr in ((topics.SIM_TRUE_WIND, "true_wind_enu_mps"), (topics.SIM_CURRENT, "current_enu_mps")):
+            self.create_subscription(t.msg_class(), t.relative, self._vector_setter(attr), t.qos.to_rclpy())
+
+    def _vector_setter(self, attr: str) -> Callable[[Any], None]:
+        def set_vector(msg: Any) -> None:
+            setattr(self.tracker, attr, (float(msg.vector.x), float(msg.vector.y)))
+        return set_vector
+
+    def _on_odom(self, msg: Any) -> None:
+        o = msg.pose.pose.orientation
+        roll, pitch, yaw = rpy_from_quaternion(o.x, o.y, o.z, o.w)
+        tw = msg.twist.twist
+        truth = self.tracker.update(
+            msgconv.stamp_to_s(msg.header.stamp), msg.pose.pose.position.x, msg.pose.pose.position.y,
+            roll, pitch, yaw, tw.linear.x, tw.linear.y, tw.angular.x, tw.angular.y, tw.angular.z,
+        )
+        reading = self.emulator.sample(truth)
+        if reading is None:
+            return
+        for pub, m in zip(self.pubs, self.kind.to_msgs(reading, self.frame_id), strict=True):
+            pub.publish(m)
+        self.published += 1
+
+
+def run_kind(key: str, args: list[str] | None = None) -> int:
+    """Run the emulator node of sensor ``key`` (one of :data:`KINDS`)."""
+    return spin_node(lambda: SensorEmulatorNode(KINDS[key]), args)

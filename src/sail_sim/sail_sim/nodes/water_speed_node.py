@@ -1,0 +1,13 @@
+"""water_speed_node: the water speed emulator node (see :mod:`sail_sim.nodes.sensor_node`)."""
+
+import sys
+
+from sail_sim.nodes.sensor_node import run_kind
+
+
+def main(args: list[str] | None = None) -> None:
+    sys.exit(run_kind("water_speed", args))
+
+
+if __name__ == "__main__":
+    main()

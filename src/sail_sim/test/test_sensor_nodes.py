@@ -1,0 +1,81 @@
+"""The four sensor-emulator nodes as real processes, fed fake ground truth over DDS."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from sail_msgs_py import msgconv, topics
+from sail_msgs_py.frames import quaternion_from_rpy
+from sail_msgs_py.geo import latlon_to_enu
+from sail_msgs_py.procs import ProcessGroup
+from sail_msgs_py.rosutil import READY_PATTERN, Probe, ros_session
+
+ORIGIN = (43.0, 5.0)
+pytestmark = pytest.mark.ros
+
+
+def odom(t_s: float, east: float, north: float, yaw: float, u: float) -> object:
+    from nav_msgs.msg import Odometry
+
+    m = Odometry()
+    m.header.stamp = msgconv.time_msg(t_s)
+    m.header.frame_id, m.child_frame_id = "map", "base_link"
+    m.pose.pose.position.x, m.pose.pose.position.y = east, north
+    q = quaternion_from_rpy(0.1, 0.0, yaw)
+    (m.pose.pose.orientation.x, m.pose.pose.orientation.y, m.pose.pose.orientation.z,
+     m.pose.pose.orientation.w) = q
+    m.twist.twist.linear.x = u
+    return m
+
+
+def test_sensor_nodes_publish_what_the_truth_implies(node_procs: ProcessGroup) -> None:
+    common = ["--ros-args", "-p", "seed:=7"]
+    node_procs.start_python("gps", "sail_sim.nodes.gps_node",
+                            [*common, "-p", f"origin_lat_deg:={ORIGIN[0]}", "-p", f"origin_lon_deg:={ORIGIN[1]}",
+                             "-p", "rate_hz:=2.0", "-p", "position_sigma_m:=0.0", "-p", "velocity_sigma_mps:=0.0"])
+    node_procs.start_python("vane", "sail_sim.nodes.wind_vane_node", [*common, "-p", "angle_sigma_rad:=0.0",
+                                                                        "-p", "speed_sigma_mps:=0.0"])
+    node_procs.start_python("imu", "sail_sim.nodes.imu_node", [*common, "-p", "heading_sigma_rad:=0.0"])
+    node_procs.start_python("log", "sail_sim.nodes.water_speed_node", [*common, "-p", "speed_sigma_mps:=0.0"])
+    for p in node_procs.procs:
+        p.wait_for_log(READY_PATTERN, 30)
+    with ros_session([]):
+        probe = Probe("sensor_probe")
+        pub_odom = probe.publisher(topics.SIM_ODOM)
+        pub_wind = probe.publisher(topics.SIM_TRUE_WIND)
+        fixes = probe.collect(topics.GPS_FIX)
+        vels = probe.collect(topics.GPS_VEL)
+        winds = probe.collect(topics.WIND_APPARENT)
+        imus = probe.collect(topics.IMU_DATA)
+        logs = probe.collect(topics.SPEED_WATER)
+        yaw = math.pi / 2  # heading north at 2 m/s
+        t = [0.0]
+
+        def tick() -> None:
+            t[0] += 0.1
+            pub_wind.publish(msgconv.vector3_stamped_msg(t[0], -5.0, 0.0))  # wind blowing west (from the east)
+            pub_odom.publish(odom(t[0], 0.0, 2.0 * t[0], yaw, 2.0))
+
+        probe.node.create_timer(0.02, tick)
+        ok = probe.spin_until(lambda: len(fixes) >= 4 and len(winds) >= 3 and len(imus) >= 20 and len(logs) >= 3,
+                              timeout_s=30)
+        probe.close()
+    assert ok, f"fixes {len(fixes)} winds {len(winds)} imus {len(imus)} logs {len(logs)}"
+    fix = fixes[-1]
+    east, north = latlon_to_enu(fix.latitude, fix.longitude, *ORIGIN)
+    stamp = msgconv.stamp_to_s(fix.header.stamp)
+    assert east == pytest.approx(0.0, abs=1e-3) and north == pytest.approx(2.0 * stamp, abs=0.25)
+    assert fix.status.status == msgconv.NAVSAT_STATUS_FIX
+    assert vels[-1].twist.linear.y == pytest.approx(2.0, abs=1e-6)  # over ground, ENU: north
+    # Apparent wind: true wind from the east (over starboard beam when heading north) plus the
+    # 2 m/s head wind from the boat's motion. Air velocity in FLU: x = -2 (aft), y = +5 rotated... from
+    # starboard the air moves to port (+y).
+    w = msgconv.wind_reading_from_msg(winds[-1])
+    assert w.aws_mps == pytest.approx(math.hypot(5.0, 2.0), rel=0.05)
+    assert w.awa_rad < 0  # wind comes over the starboard side: negative (clockwise) in FLU
+    reading = msgconv.imu_reading_from_msg(imus[-1])
+    assert reading.yaw_enu_rad == pytest.approx(yaw, abs=1e-6)
+    assert reading.roll_rad == pytest.approx(0.1, abs=0.05)
+    assert msgconv.water_speed_from_msg(logs[-1]).speed_mps == pytest.approx(2.0, abs=1e-6)
