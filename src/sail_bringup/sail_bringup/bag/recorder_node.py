@@ -1,0 +1,201 @@
+"""``bag_recorder``: record live topics into a rosbag2 MCAP bag (``ros2 bag record`` for this venv).
+
+Usage: ``bag_recorder [-o DIR] [--all | --topics T ... | --regex R] [--exclude R] [...] [--ros-args ...]``
+(``sailbot bag record`` takes the same options). The node polls the graph every
+``--polling-interval`` and subscribes, with raw (serialized) subscriptions, to
+every selected topic that has a publisher, matching the publishers' QoS
+(best effort if any is best effort, transient local only if all are). Each
+message is written with its receive time (the node clock, so ``use_sim_time``
+gives sim time). SIGINT and SIGTERM finalise the bag (summary, footer,
+``metadata.yaml``); the counts received, written and lost per topic are printed,
+and any difference is reported as a warning.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import time
+from collections.abc import Sequence
+
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+
+from sail_bringup.bag.errors import UnknownTypeError
+from sail_bringup.bag.options import RecordOptions, add_record_arguments, record_options
+from sail_bringup.bag.qos import make_qos, recording_choice
+from sail_bringup.bag.writer import BagWriter
+from sail_msgs_py.rosutil import spin_node
+
+NODE_NAME = "bag_recorder"
+
+
+def _duration_ns(d: object) -> int:
+    ns = getattr(d, "nanoseconds", None)
+    return int(ns) if ns is not None else 2**63 - 1
+
+
+def offered_qos(profile: QoSProfile):
+    """rclpy's view of a publisher's QoS -> a rosbags :class:`Qos` for ``offered_qos_profiles``."""
+
+    def name(policy: object, fallback: str) -> str:
+        n = getattr(policy, "name", fallback).lower()
+        return fallback if n in ("unknown", "system_default", "best_available") else n
+
+    return make_qos(
+        name(profile.reliability, "reliable"), name(profile.durability, "volatile"),
+        depth=profile.depth, history=name(profile.history, "keep_last"),
+        deadline_ns=_duration_ns(profile.deadline), lifespan_ns=_duration_ns(profile.lifespan),
+        liveliness=name(profile.liveliness, "automatic"),
+        liveliness_lease_ns=_duration_ns(profile.liveliness_lease_duration),
+    )
+
+
+def msg_class(msgtype: str) -> type:
+    """Import the rclpy class of ``pkg/msg/Name``; UnknownTypeError if this install lacks it."""
+    try:
+        pkg, kind, cls = msgtype.split("/")
+        return getattr(importlib.import_module(f"{pkg}.{kind}"), cls)
+    except (ValueError, ImportError, AttributeError) as exc:
+        raise UnknownTypeError(f"type {msgtype!r} cannot be imported here ({exc})") from None
+
+
+class BagRecorder(Node):
+    """The recorder node: graph polling, raw subscriptions, a :class:`BagWriter`."""
+
+    def __init__(self, options: RecordOptions) -> None:
+        # The output is checked and created before the node joins the graph: a bad -o fails cleanly.
+        self.writer = BagWriter(
+            options.output, options.writer, overwrite=options.overwrite,
+            custom_data={"recorder": "sailbot bag_recorder"},
+        )
+        super().__init__(NODE_NAME)
+        self.options = options
+        self.received: dict[str, int] = {}
+        self.lost: dict[str, int] = {}
+        self._subs: dict[str, object] = {}
+        self._skipped: set[str] = set()
+        self._clock = self.get_clock()
+        self._started = time.monotonic()
+        self._closed = False
+        self.create_timer(options.poll_period_s, self._discover)
+        self.create_timer(max(0.05, min(options.writer.flush_period_s, 1.0) / 2), self._tick)
+        if options.status_period_s:
+            self.create_timer(options.status_period_s, self._status)
+        what = "all topics" if options.selection.everything else "selected topics"
+        self.get_logger().info(f"recording {what} to {options.output}")
+        self._discover()
+        print(f"bag_recorder: recording to {options.output}", flush=True)
+
+    # -- discovery ------------------------------------------------------------------------------
+
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._subs or topic in self._skipped or not self.options.selection.matches(topic):
+                continue
+            pubs = self.get_publishers_info_by_topic(topic)
+            if not pubs:
+                continue  # subscribers only so far: the QoS to match is not known yet
+            if len(types) > 1:
+                self.get_logger().warning(f"topic {topic} has several types {types}; recording {types[0]}")
+            try:
+                self._subscribe(topic, types[0], [offered_qos(p.qos_profile) for p in pubs])
+            except UnknownTypeError as exc:
+                self._skipped.add(topic)
+                self.get_logger().error(f"not recording {topic}: {exc}")
+
+    def _subscribe(self, topic: str, msgtype: str, offered: list) -> None:
+        cls = msg_class(msgtype)
+        self.writer.add_topic(topic, msgtype, offered)  # UnknownTypeError if not in the typestore
+        spec = recording_choice(offered, self.options.queue_depth)
+        self.received[topic] = 0
+        self.lost[topic] = 0
+
+        def on_message(data: bytes, topic: str = topic) -> None:
+            self.received[topic] += 1
+            self.writer.write(topic, self._clock.now().nanoseconds, data)
+
+        def on_lost(info: object, topic: str = topic) -> None:
+            self.lost[topic] += int(getattr(info, "total_count_change", 1))
+
+        self._subs[topic] = self.create_subscription(
+            cls, topic, on_message, spec.to_rclpy(), raw=True,
+            event_callbacks=SubscriptionEventCallbacks(message_lost=on_lost),
+        )
+        self.get_logger().info(f"subscribed to {topic} [{msgtype}] {spec.reliability}/{spec.durability}")
+        print(f"bag_recorder: subscribed to {topic} [{msgtype}]", flush=True)
+
+    # -- housekeeping ---------------------------------------------------------------------------
+
+    def _tick(self) -> None:
+        if self._closed:
+            return
+        self.writer.maybe_flush()
+        if self.options.duration_s and time.monotonic() - self._started >= self.options.duration_s:
+            self.get_logger().info(f"--duration {self.options.duration_s} s reached; stopping")
+            raise SystemExit(0)
+
+    def _status(self) -> None:
+        total = sum(self.received.values())
+        print(f"bag_recorder: {total} messages on {len(self._subs)} topics", flush=True)
+
+    def report_lines(self) -> list[str]:
+        """One line per topic: received, written, lost; warnings for any difference."""
+        written = self.writer.counts
+        lines = []
+        for topic in sorted(self.received):
+            r, w, lost = self.received[topic], written.get(topic, 0), self.lost.get(topic, 0)
+            lines.append(f"  {topic}: received {r}, written {w}" + (f", lost in transport {lost}" if lost else ""))
+            if r != w:
+                lines.append(f"WARNING: {topic}: {r - w} received messages were not written")
+            if lost:
+                lines.append(f"WARNING: {topic}: DDS reported {lost} messages lost before reaching the recorder")
+        return lines
+
+    def close(self) -> None:
+        """Finish the bag (called by spin_node on SIGINT/SIGTERM/shutdown)."""
+        if self._closed:
+            return
+        self._closed = True
+        summary = self.writer.close()
+        print(f"bag_recorder: wrote {summary.message_count} messages on {len(summary.counts)} topics "
+              f"in {len(summary.files)} file(s) to {summary.path}", flush=True)
+        for line in self.report_lines():
+            print(line, flush=True)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="bag_recorder", description=__doc__.split("\n\n")[0])
+    add_record_arguments(parser)
+    return parser
+
+
+def run(options: RecordOptions, ros_args: Sequence[str] | None = None) -> int:
+    """Record until SIGINT/SIGTERM (or ``--duration``); returns the exit code."""
+    try:
+        return spin_node(lambda: BagRecorder(options), ros_args)
+    except SystemExit as exc:  # --duration reached inside a timer
+        return int(exc.code or 0)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from rclpy.utilities import remove_ros_args
+
+    full = list(sys.argv if argv is None else [sys.argv[0], *argv])
+    args = build_parser().parse_args(remove_ros_args(full)[1:])
+    try:
+        options = record_options(args)
+    except Exception as exc:
+        from sail_msgs_py.errors import SailbotError
+
+        if isinstance(exc, SailbotError):
+            print(f"bag_recorder: error: {exc}", file=sys.stderr)
+            return 2
+        raise
+    return run(options, full)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

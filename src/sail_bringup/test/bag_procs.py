@@ -1,0 +1,125 @@
+"""Helper processes for the bag tests and bench/bag.py (run as ``python -m bag_procs`` from this folder).
+
+``pub``: publish ``--count`` sensor_msgs/NavSatFix at ``--rate`` Hz on ``--topic``. Message i has
+``header.stamp = (i, 0)``, ``latitude = 10 + i*1e-6``, ``longitude = -20 - i*1e-6``,
+``altitude = 0.5*i``, ``position_covariance[0] = i`` and ``frame_id = "gps"``: see :func:`expected`.
+``sub``: receive NavSatFix on ``--topic`` until ``--count`` arrived or ``--idle-timeout`` passed,
+then write ``[[seq, recv_monotonic_ns], ...]`` to ``--out`` (JSON).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+
+def expected(i: int) -> dict[str, float]:
+    """The field values of message ``i`` (what the tests compare the decoded bag with)."""
+    return {"sec": i, "latitude": 10.0 + i * 1e-6, "longitude": -20.0 - i * 1e-6, "altitude": 0.5 * i,
+            "cov0": float(i)}
+
+
+def _qos(kind: str, depth: int):
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    rel = ReliabilityPolicy.RELIABLE if kind == "reliable" else ReliabilityPolicy.BEST_EFFORT
+    return QoSProfile(depth=depth, reliability=rel)
+
+
+def pub(args: argparse.Namespace) -> int:
+    import rclpy
+    from sensor_msgs.msg import NavSatFix
+
+    from sail_msgs_py.rosutil import ros_session
+
+    with ros_session():
+        node = rclpy.create_node("bag_test_pub")
+        pubr = node.create_publisher(NavSatFix, args.topic, _qos(args.qos, args.depth))
+        deadline = time.monotonic() + args.wait_subs
+        while pubr.get_subscription_count() < args.min_subs and time.monotonic() < deadline:
+            time.sleep(0.01)
+        time.sleep(args.settle)
+        msg = NavSatFix()
+        msg.header.frame_id = "gps"
+        print(f"publishing {args.count} at {args.rate} Hz (subscribers {pubr.get_subscription_count()})", flush=True)
+        t0 = time.monotonic()
+        i = 0
+        try:
+            while i < args.count:
+                due = min(args.count, int((time.monotonic() - t0) * args.rate) + 1)
+                while i < due:
+                    e = expected(i)
+                    msg.header.stamp.sec = i
+                    msg.latitude, msg.longitude, msg.altitude = e["latitude"], e["longitude"], e["altitude"]
+                    msg.position_covariance[0] = e["cov0"]
+                    pubr.publish(msg)
+                    i += 1
+                next_due = t0 + i / args.rate
+                time.sleep(max(0.0, min(0.002, next_due - time.monotonic())))
+        except KeyboardInterrupt:
+            pass
+        elapsed = time.monotonic() - t0
+        print(f"published {i} in {elapsed:.3f} s ({i / max(elapsed, 1e-9):.0f} msg/s)", flush=True)
+        if args.qos == "reliable":
+            pubr.wait_for_all_acked(rclpy.duration.Duration(seconds=args.linger))
+        time.sleep(0.2)
+        node.destroy_node()
+    return 0
+
+
+def sub(args: argparse.Namespace) -> int:
+    import rclpy
+    from sensor_msgs.msg import NavSatFix
+
+    from sail_msgs_py.rosutil import ros_session
+
+    got: list[tuple[int, int]] = []
+    with ros_session():
+        node = rclpy.create_node("bag_test_sub")
+        node.create_subscription(
+            NavSatFix, args.topic, lambda m: got.append((m.header.stamp.sec, time.monotonic_ns())),
+            _qos(args.qos, args.depth),
+        )
+        print("subscribed", flush=True)
+        last = time.monotonic()
+        start = last
+        try:
+            while len(got) < args.count:
+                n = len(got)
+                rclpy.spin_once(node, timeout_sec=0.01)
+                now = time.monotonic()
+                if len(got) != n:
+                    last = now
+                elif now - (last if got else start) > args.idle_timeout:
+                    break
+        except KeyboardInterrupt:
+            pass
+        node.destroy_node()
+    with open(args.out, "w") as fh:
+        json.dump(got, fh)
+    print(f"received {len(got)}", flush=True)
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="bag_procs")
+    p.add_argument("mode", choices=("pub", "sub"))
+    p.add_argument("--topic", default="/gps/fix")
+    p.add_argument("--count", type=int, default=1000)
+    p.add_argument("--rate", type=float, default=1000.0)
+    p.add_argument("--qos", choices=("reliable", "best_effort"), default="reliable")
+    p.add_argument("--depth", type=int, default=100)
+    p.add_argument("--wait-subs", type=float, default=10.0)
+    p.add_argument("--min-subs", type=int, default=1)
+    p.add_argument("--settle", type=float, default=0.3)
+    p.add_argument("--linger", type=float, default=5.0)
+    p.add_argument("--idle-timeout", type=float, default=10.0)
+    p.add_argument("--out", default="received.json")
+    args = p.parse_args(argv)
+    return pub(args) if args.mode == "pub" else sub(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
