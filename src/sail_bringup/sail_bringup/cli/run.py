@@ -1,0 +1,75 @@
+"""``sailbot run MISSION``: sail a mission with an engine (in-process now; the ROS graph later).
+
+Writes trajectory.csv, events.csv, summary.json, track.png, vmg.png and mission.yaml (the mission
+after ``--set``/``--pilot``/``--seed``, to reproduce the run) to ``--out``. Exit code 0 when the run
+completes, 2 on invalid input, 1 with ``--require-success`` when the mission's success rule failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+NAME = "run"
+HELP = "sail a mission (in-process engine, deterministic for a seed) and write its trajectory, events and plots"
+
+EXIT_MISSION_FAILED = 1
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from sail_bringup.engine.registry import DEFAULT_ENGINE, engine_names
+
+    parser.add_argument("mission", metavar="MISSION", help="mission file, or a preset name in config/missions/")
+    parser.add_argument("--engine", default=DEFAULT_ENGINE, choices=engine_names(),
+                        help=f"how to run it (default: {DEFAULT_ENGINE})")
+    parser.add_argument("--out", metavar="DIR", type=Path, default=None,
+                        help="output folder (default: bags/<mission name>)")
+    parser.add_argument("--pilot", metavar="NAME", default=None,
+                        help="guidance strategy, overriding the mission's pilot.strategy (alves, sealeon, layline)")
+    parser.add_argument("--seed", metavar="N", type=int, default=None, help="random seed (overrides the mission's)")
+    parser.add_argument("--set", metavar="KEY=VALUE", dest="overrides", action="append", default=[],
+                        help="override a mission value by its dotted path, e.g. pilot.periods.compass_s=2.0 "
+                             "(repeatable)")
+    parser.add_argument("--require-success", action="store_true",
+                        help="exit 1 when the mission's success rule is not met")
+    parser.add_argument("--trajectory-period", metavar="S", type=float, default=1.0,
+                        help="simulated seconds between trajectory.csv rows (default 1.0)")
+    parser.add_argument("--no-plots", action="store_true", help="skip track.png and vmg.png")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--full-duration", action="store_true",
+                        help="sail on until the mission duration even after the last mark")
+
+
+def run(args: argparse.Namespace) -> int:
+    from sail_bringup.engine import RunOptions, get_engine
+    from sail_bringup.errors import UsageError
+    from sail_bringup.mission import load_mission
+
+    if not (args.trajectory_period > 0):
+        raise UsageError(f"--trajectory-period {args.trajectory_period!r} must be > 0 s")
+    if args.seed is not None and args.seed < 0:
+        raise UsageError(f"--seed {args.seed!r} must be >= 0")
+    mission = load_mission(args.mission, args.overrides, pilot=args.pilot, seed=args.seed)
+    out = args.out if args.out is not None else Path("bags") / mission.name
+    engine = get_engine(args.engine)
+    options = RunOptions(progress=not args.no_progress, trajectory_period_s=args.trajectory_period,
+                         plots=not args.no_plots, stop_when_done=not args.full_duration)
+    result = engine(mission, out, options)
+    s = result.summary
+    marks = ", ".join(
+        f"{w['name']} " + (f"{w['validated_s']:.1f} s" if w["validated_s"] is not None else "not reached")
+        for w in s.get("waypoints", [])
+    )
+    print(
+        f"{mission.name} [{s.get('pilot')}, seed {mission.seed}]: {marks}; "
+        f"{s.get('distance_m', 0.0):.0f} m sailed, {s.get('tacks', 0)} tacks, {s.get('jibes', 0)} jibes, "
+        f"mean VMG {s.get('mean_vmg_mps', float('nan')):.2f} m/s; "
+        f"{'SUCCESS' if result.success else 'FAILED'}; "
+        f"{result.sim_time_s:.0f} s simulated in {result.wall_time_s:.2f} s ({result.real_time_factor:.0f}x); "
+        f"outputs in {out}",
+        file=sys.stdout,
+    )
+    if args.require_success and not result.success:
+        return EXIT_MISSION_FAILED
+    return 0

@@ -1,0 +1,99 @@
+"""``track.png`` and ``vmg.png`` from a decimated in-memory copy of the trajectory.
+
+:class:`Decimator` keeps at most ``max_points`` samples however long the run: when full it drops
+every other sample and doubles its stride, so memory is flat and the plot still spans the whole run.
+Matplotlib is imported only when plotting (Agg backend). No rclpy import.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+from sail_msgs_py.frames import enu_to_wind_from_deg
+
+
+class Decimator:
+    """Keeps every ``stride``-th sample of several parallel series, at most ``max_points`` of them."""
+
+    def __init__(self, names: Sequence[str], max_points: int = 20000) -> None:
+        self.names = tuple(names)
+        self.max_points = max_points
+        self.data: dict[str, list[float]] = {n: [] for n in self.names}
+        self.stride = 1
+        self._i = 0
+
+    def add(self, *values: float) -> None:
+        if self._i % self.stride == 0:
+            for n, v in zip(self.names, values, strict=True):
+                self.data[n].append(v)
+            if len(self.data[self.names[0]]) >= self.max_points:
+                for n in self.names:
+                    del self.data[n][1::2]
+                self.stride *= 2
+        self._i += 1
+
+
+def plot_track(path: Path, east_m: Sequence[float], north_m: Sequence[float],
+               marks: Sequence[tuple[str, float, float, float]], wind_enu_mps: tuple[float, float],
+               start: tuple[float, float], title: str) -> None:
+    """The track, the marks with their radius circles, the start, and an arrow along the mean true wind."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 7.5), dpi=110)
+    ax.plot(east_m, north_m, "-", color="tab:blue", lw=1.2, label="track")
+    ax.plot([start[0]], [start[1]], "o", color="tab:green", label="start")
+    for name, e, n, r in marks:
+        ax.add_patch(plt.Circle((e, n), r, fill=False, color="tab:red", lw=1.2))
+        ax.plot([e], [n], "x", color="tab:red")
+        ax.annotate(name, (e, n), textcoords="offset points", xytext=(6, 6), color="tab:red")
+    xs = [*east_m, start[0], *(m[1] for m in marks)]
+    ys = [*north_m, start[1], *(m[2] for m in marks)]
+    span = max(max(xs) - min(xs), max(ys) - min(ys), 50.0)
+    we, wn = wind_enu_mps
+    tws = math.hypot(we, wn)
+    if tws > 1e-6:
+        from_deg, _ = enu_to_wind_from_deg(we, wn)
+        L = 0.15 * span
+        x0, y0 = min(xs) + 0.12 * span, max(ys) - 0.05 * span
+        ax.annotate("", xy=(x0 + L * we / tws, y0 + L * wn / tws), xytext=(x0, y0),
+                    arrowprops={"arrowstyle": "->", "lw": 2.0, "color": "black"})
+        ax.text(x0, y0, f"  wind from {from_deg:.0f}°, {tws:.1f} m/s", fontsize=9, va="bottom")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("east (m)")
+    ax.set_ylabel("north (m)")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_vmg(path: Path, t_s: Sequence[float], vmg_mps: Sequence[float], sog_mps: Sequence[float],
+             validations: Sequence[tuple[str, float]], title: str) -> None:
+    """VMG towards the active mark over time (paper 2 fig. 7), with speed over ground and the validations."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 4.5), dpi=110)
+    ax.plot(t_s, sog_mps, "-", color="0.7", lw=0.8, label="speed over ground")
+    ax.plot(t_s, vmg_mps, "-", color="tab:blue", lw=1.0, label="VMG to the active mark")
+    for name, t in validations:
+        ax.axvline(t, color="tab:red", ls="--", lw=1.0)
+        ax.text(t, ax.get_ylim()[1], f" {name} {t:.0f} s", color="tab:red", va="top", fontsize=8)
+    ax.axhline(0.0, color="black", lw=0.5)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("m/s")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
