@@ -16,6 +16,7 @@ Format (YAML; every key is documented in ``config/missions/default.yaml``)::
         - {name: WP2, lat_deg: 43.001, lon_deg: 5.0, radius_m: 30}
     pilot: {strategy: layline, strategy_params: {...}, periods: {compass_s: 0.5, ...}, ...}
     duration_s: 1823
+    dt_s: 0.1                     # physics step (optional, default 0.1 s)
     success: {rule: all_waypoints, max_time_s: 1823}   # or just: all_waypoints
     seed: 1
 
@@ -42,6 +43,8 @@ from sail_msgs_py.geo import MODELS, enu_to_latlon, latlon_to_enu
 from sail_msgs_py.paths import ConfigNotFoundError, resolve_config
 
 MAX_DURATION_S = 30 * 86400.0
+DEFAULT_DT_S = 0.1
+"""Physics step, s (paper 2 samples its model every 0.1 s)."""
 MAX_RANGE_M = 5.0e6
 
 
@@ -94,6 +97,7 @@ def mission_from_dict(data: Mapping[str, Any], source: str = "<dict>", check_ext
     waypoints = _waypoints(top, lat0, lon0, geo_model)
     start = _start(top, lat0, lon0, geo_model, waypoints)
     duration_s = top.number("duration_s", 0.0, MAX_DURATION_S, "s", lo_open=True)
+    dt_s = top.number("dt_s", 0.0, 1.0, "s", default=DEFAULT_DT_S, lo_open=True)
     success = _success(top, len(waypoints))
     seed = top.number("seed", 0, 2**63 - 1, default=0, integer=True)
     boat = top.string("boat")
@@ -113,6 +117,7 @@ def mission_from_dict(data: Mapping[str, Any], source: str = "<dict>", check_ext
         start=start,
         waypoints=waypoints,
         duration_s=duration_s,
+        dt_s=dt_s,
         success=success,
         environment=copy.deepcopy(dict(env)),
         pilot=copy.deepcopy(dict(pilot_map)),

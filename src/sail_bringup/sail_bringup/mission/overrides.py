@@ -23,7 +23,7 @@ from sail_bringup.mission.errors import MissionError
 
 TOP_KEYS = (
     "name", "description", "boat", "origin", "start", "environment", "sensors", "waypoints", "pilot",
-    "duration_s", "success", "seed", "geo_model",
+    "duration_s", "dt_s", "success", "seed", "geo_model",
 )
 SECTION_KEYS: dict[tuple[str, ...], tuple[str, ...]] = {
     (): TOP_KEYS,
