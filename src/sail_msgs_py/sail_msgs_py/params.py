@@ -59,8 +59,12 @@ class ParamSpec:
             return "a string"
         if isinstance(self.default, list) and self.min is None and self.max is None:
             return "a list"
-        lo = "-inf" if self.min is None else f"{self.min:g}"
-        hi = "inf" if self.max is None else f"{self.max:g}"
+        def num(x: float | None, inf: str) -> str:
+            if x is None:
+                return inf
+            return str(int(x)) if isinstance(self.default, int) else f"{x:g}"
+
+        lo, hi = num(self.min, "-inf"), num(self.max, "inf")
         kind = type(self.default).__name__ if not isinstance(self.default, list) else "list"
         return f"{kind} in [{lo}, {hi}]" + (f" {self.unit}" if self.unit else "")
 
@@ -84,8 +88,8 @@ def _coerce(spec: ParamSpec, value: Any, where: str) -> Value:
         if isinstance(d, int) and not isinstance(value, int):
             raise bad("is not an integer")
         v: float | int = float(value) if isinstance(d, float) else int(value)
-        if isinstance(v, float) and not math.isfinite(v):
-            raise bad("is not finite")
+        if isinstance(v, float) and math.isnan(v):
+            raise bad("is not a number (NaN)")
         if (spec.min is not None and v < spec.min) or (spec.max is not None and v > spec.max):
             raise bad("is out of range")
         return v
@@ -155,6 +159,7 @@ def declare_params(node: Any, specs: Sequence[ParamSpec]) -> dict[str, Value]:
             raw[s.name] = node.declare_parameter(s.name, s.default, desc).value
         except ParameterException as exc:
             given = overrides[s.name].value if s.name in overrides else s.default
+            _coerce(s, given, where)  # raises the precise message (type, NaN, range, choice) when it applies
             raise ParameterError(
                 f"{where}: parameter '{s.name}' = {given!r} is not allowed ({type(exc).__name__}); "
                 f"allowed: {s.allowed}"

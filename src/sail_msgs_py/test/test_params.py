@@ -28,7 +28,8 @@ def test_defaults_and_int_to_float() -> None:
     ("values", "match"),
     [
         ({"rate_hz": 500.0}, r"'rate_hz' = 500.0 is out of range; allowed: float in \[0.1, 100\] Hz"),
-        ({"rate_hz": float("nan")}, "is not finite"),
+        ({"rate_hz": float("nan")}, "NaN"),
+        ({"rate_hz": float("inf")}, "out of range"),
         ({"strategy": "zigzag"}, "allowed: one of alves, sealeon, layline"),
         ({"fixes": 2.5}, "is not an integer"),
         ({"paused": "yes"}, "is not a boolean"),

@@ -25,6 +25,7 @@ from sail_msgs_py.errors import SailbotError
 
 SUBCOMMANDS: tuple[str, ...] = (
     "sail_bringup.cli.doctor",
+    "sail_bringup.cli.params",
 )
 """Module paths of the subcommands, in the order ``--help`` lists them."""
 

@@ -19,7 +19,7 @@ from sail_msgs_py import msgconv, topics
 from sail_msgs_py.frames import rpy_from_quaternion
 from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
-from sail_sim.nodes.sensor_params import COMMON, SENSOR_SPECS, core_config_dict
+from sail_sim.nodes.sensor_params import core_config_dict, node_specs
 from sail_sim.nodes.truth_tracker import TruthTracker
 from sail_sim.sensors.suite import SensorSuite, SensorSuiteConfig
 
@@ -53,7 +53,7 @@ class SensorEmulatorNode(Node):
     def __init__(self, kind: SensorKind) -> None:
         super().__init__(f"{kind.key}_node")
         self.kind = kind
-        values = declare_params(self, COMMON + SENSOR_SPECS[kind.key])
+        values = declare_params(self, node_specs(kind.key))
         suite_cfg = SensorSuiteConfig.from_dict({kind.key: core_config_dict(kind.key, values)},
                                                 where=f"{self.get_fully_qualified_name()} parameters")
         suite = SensorSuite(suite_cfg, float(values.get("origin_lat_deg", 0.0)),

@@ -41,7 +41,7 @@ WIND_VANE = [
     ParamSpec("rate_hz", 1.0, "output rate", "Hz", 1e-3, 50.0),
     ParamSpec("angle_sigma_rad", math.radians(3.0), "1-sigma noise on the apparent wind angle", "rad", 0.0, PI / 4),
     ParamSpec("speed_sigma_mps", 0.1, "1-sigma noise on the apparent wind speed", "m/s", 0.0, 5.0),
-    ParamSpec("speed_sigma_frac", 0.0, "extra 1-sigma noise proportional to the speed", "1", 0.0, 0.5),
+    ParamSpec("speed_sigma_frac", 0.0, "extra 1-sigma noise proportional to the speed (0.02 = 2 %)", "", 0.0, 0.5),
     ParamSpec("angle_offset_rad", 0.0, "mounting misalignment added to the angle", "rad", -PI / 4, PI / 4),
     ParamSpec("masthead_x_m", 0.0, "vane position forward of the centre of mass", "m", -30.0, 30.0),
     ParamSpec("masthead_z_m", 0.0, "vane height above the centre of mass", "m", 0.0, 60.0),
@@ -63,7 +63,7 @@ IMU = [
 WATER_SPEED = [
     ParamSpec("rate_hz", 1.0, "output rate", "Hz", 1e-3, 50.0),
     ParamSpec("speed_sigma_mps", 0.02, "1-sigma noise while the wheel turns", "m/s", 0.0, 2.0),
-    ParamSpec("scale_factor", 1.0, "calibration factor (1.05 reads 5 % high)", "1", 0.5, 1.5),
+    ParamSpec("scale_factor", 1.0, "calibration factor (1.05 reads 5 % high)", "", 0.5, 1.5),
     ParamSpec("stall_speed_mps", 0.25, "below this speed the wheel stops and reads 0", "m/s", 0.0, 2.0),
     ParamSpec("restart_speed_mps", 0.0, "a stalled wheel restarts above this speed; 0 = the stall speed",
               "m/s", 0.0, 3.0),
@@ -88,3 +88,24 @@ def core_config_dict(kind: str, values: Mapping[str, Any]) -> dict[str, Any]:
     if kind == "water_speed" and out.get("restart_speed_mps") == 0.0:
         out["restart_speed_mps"] = None
     return out
+
+
+def node_specs(kind: str) -> list[ParamSpec]:
+    """All parameters of the ``<kind>_node``: the common ones and the sensor's own."""
+    return COMMON + SENSOR_SPECS[kind]
+
+
+def gps_specs() -> list[ParamSpec]:
+    return node_specs("gps")
+
+
+def wind_vane_specs() -> list[ParamSpec]:
+    return node_specs("wind_vane")
+
+
+def imu_specs() -> list[ParamSpec]:
+    return node_specs("imu")
+
+
+def water_speed_specs() -> list[ParamSpec]:
+    return node_specs("water_speed")

@@ -1,0 +1,1 @@
+"""The ROS graph: which nodes exist, their parameters, and running a mission through them."""

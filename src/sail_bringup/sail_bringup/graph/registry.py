@@ -1,0 +1,42 @@
+"""Every node of the sailbot graph: its package, executable, Python module and parameter specs.
+
+``config/nodes/<node>.yaml`` holds each node's defaults (``sailbot params NODE``
+prints them; a test keeps the files and the specs in step). The launcher and
+the ``ros2 run`` contract test both read this table.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+
+from sail_msgs_py.params import ParamSpec
+
+
+@dataclass(frozen=True)
+class NodeInfo:
+    """Where a node lives and where its parameter specs are."""
+
+    name: str
+    package: str
+    module: str
+    specs_ref: str
+    """``module:ATTRIBUTE`` of a list of :class:`ParamSpec` (or a zero-argument function returning one)."""
+    description: str
+
+    def specs(self) -> list[ParamSpec]:
+        mod, attr = self.specs_ref.split(":")
+        obj = getattr(importlib.import_module(mod), attr)
+        return list(obj() if callable(obj) else obj)
+
+
+NODES: dict[str, NodeInfo] = {n.name: n for n in (
+    NodeInfo("gps_node", "sail_sim", "sail_sim.nodes.gps_node", "sail_sim.nodes.sensor_params:gps_specs",
+             "GPS emulator: /gps/fix and /gps/vel from the simulator's ground truth"),
+    NodeInfo("wind_vane_node", "sail_sim", "sail_sim.nodes.wind_vane_node",
+             "sail_sim.nodes.sensor_params:wind_vane_specs", "wind vane emulator: /wind/apparent"),
+    NodeInfo("imu_node", "sail_sim", "sail_sim.nodes.imu_node", "sail_sim.nodes.sensor_params:imu_specs",
+             "IMU/compass emulator: /imu/data"),
+    NodeInfo("water_speed_node", "sail_sim", "sail_sim.nodes.water_speed_node",
+             "sail_sim.nodes.sensor_params:water_speed_specs", "paddle-wheel emulator: /speed/water"),
+)}
