@@ -164,7 +164,8 @@ def _hdm(s: Hdm) -> list[str]:
 
 
 def _vhw(s: Vhw) -> list[str]:
-    kmh = None if s.speed_mps is None else s.speed_mps * 3.6
+    kmh_mps = s.speed_kmh_field_mps if s.speed_kmh_field_mps is not None else s.speed_mps
+    kmh = None if kmh_mps is None else kmh_mps * 3.6
     return [
         _angle360(s, "heading_true_rad", s.heading_true_rad),
         "T",

@@ -122,6 +122,7 @@ def _vhw(f: Fields, talker: str) -> Vhw:
         heading_true_rad=f.angle_deg_to_rad(0, "heading, deg true"),
         heading_magnetic_rad=f.angle_deg_to_rad(2, "heading, deg magnetic"),
         speed_mps=speed,
+        speed_kmh_field_mps=None if kmh is None else kmh / 3.6,
         talker=talker,
     )
 

@@ -149,6 +149,10 @@ class Vhw(Sentence):
     heading_magnetic_rad: float | None
     speed_mps: float | None
     """Speed through the water, m/s (from the knots field, or km/h when knots is empty)."""
+    speed_kmh_field_mps: float | None = None
+    """The km/h field as sent, in m/s. Instruments round the two fields separately (a B&G Zeus
+    sends 6.6 kn with 12.3 km/h), so it may differ from ``speed_mps``; None on emit means
+    "derive it from ``speed_mps``"."""
 
 
 @dataclass(frozen=True, slots=True)
