@@ -22,6 +22,8 @@ setup(
     entry_points={
         "console_scripts": [
             "sailbot = sail_bringup.cli.main:main",
+            "bag_recorder = sail_bringup.bag.recorder_node:main",
+            "bag_player = sail_bringup.bag.player_node:main",
         ],
     },
 )

@@ -43,6 +43,7 @@ def pub(args: argparse.Namespace) -> int:
         time.sleep(args.settle)
         msg = NavSatFix()
         msg.header.frame_id = "gps"
+        msg.status.status = 0  # STATUS_FIX
         print(f"publishing {args.count} at {args.rate} Hz (subscribers {pubr.get_subscription_count()})", flush=True)
         t0 = time.monotonic()
         i = 0

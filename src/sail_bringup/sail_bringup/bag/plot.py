@@ -47,8 +47,14 @@ def _wrapped(deg: np.ndarray, period: float = 360.0) -> np.ndarray:
     return out
 
 
+def _name_present(s: BagSeries, topic: topics.Topic) -> bool:
+    return any(name.endswith(topic.name) for name in s.present)
+
+
 def panel_track(s: BagSeries):
     if not len(s.fix) and not len(s.odom):
+        if _name_present(s, topics.GPS_FIX):
+            return None, f"track: skipped, {topics.GPS_FIX.name} holds no valid fix (NavSatFix status < 0)"
         return None, f"track: skipped, no {topics.GPS_FIX.name} or {topics.SIM_ODOM.name} in the bag"
     fig, (ax,) = _figure(f"Track ({s.origin_note or 'map frame'})")
     if len(s.fix):

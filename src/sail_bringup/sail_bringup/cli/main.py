@@ -26,6 +26,7 @@ from sail_msgs_py.errors import SailbotError
 SUBCOMMANDS: tuple[str, ...] = (
     "sail_bringup.cli.doctor",
     "sail_bringup.cli.params",
+    "sail_bringup.cli.bag",
 )
 """Module paths of the subcommands, in the order ``--help`` lists them."""
 
