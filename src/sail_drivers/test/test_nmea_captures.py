@@ -108,8 +108,14 @@ def check_xdr(o: sn.Xdr, p: pynmea2.XDR) -> None:
 
 
 CHECKS: dict[type, Callable] = {
-    sn.Rmc: check_rmc, sn.Gga: check_gga, sn.Mwv: check_mwv, sn.Hdg: check_hdg,
-    sn.Hdm: check_heading, sn.Hdt: check_heading, sn.Vhw: check_vhw, sn.Xdr: check_xdr,
+    sn.Rmc: check_rmc,
+    sn.Gga: check_gga,
+    sn.Mwv: check_mwv,
+    sn.Hdg: check_hdg,
+    sn.Hdm: check_heading,
+    sn.Hdt: check_heading,
+    sn.Vhw: check_vhw,
+    sn.Xdr: check_xdr,
 }
 
 

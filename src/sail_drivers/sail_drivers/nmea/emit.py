@@ -35,7 +35,8 @@ def _num(s: Sentence, what: str, v: float | None, decimals: int, lo: float = -ma
         return ""
     if not isinstance(v, int | float) or not math.isfinite(v) or not lo <= v <= hi:
         raise FieldError(f"{s.TYPE} {what} = {v!r}: must be a finite number in [{lo:g}, {hi:g}]")
-    return f"{v:.{decimals}f}"
+    text = f"{v:.{decimals}f}"
+    return text[1:] if text.startswith("-") and not text.strip("-0.") else text  # no "-0.0" on the wire
 
 
 def _angle360(s: Sentence, what: str, v_rad: float | None) -> str:
@@ -49,20 +50,21 @@ def _angle360(s: Sentence, what: str, v_rad: float | None) -> str:
 
 
 def _signed(s: Sentence, what: str, v_rad: float | None, pos: str = "E", neg: str = "W") -> tuple[str, str]:
+    """A signed angle as ``(magnitude in degrees, E/W)``; the letter follows the rounded value."""
     if v_rad is None:
         return "", ""
-    deg = _num(
-        s, what, v_rad * _RAD_TO_DEG if isinstance(v_rad, int | float) else v_rad, DECIMALS["angle"], -180.0, 180.0
-    )
-    return deg.lstrip("-"), (pos if v_rad >= 0.0 else neg)
+    deg = _num(s, what, v_rad * _RAD_TO_DEG if isinstance(v_rad, int | float) else v_rad, DECIMALS["angle"], -180, 180)
+    mag = deg.lstrip("-")
+    return mag, (neg if deg.startswith("-") and float(mag) != 0.0 else pos)
 
 
-def _dm(s: Sentence, what: str, v_deg: float, limit: float, width: int) -> str:
+def _dm(s: Sentence, what: str, v_deg: float, limit: float, width: int, hemi: str) -> list[str]:
+    """``[dddmm.mmmm, hemisphere]``; the hemisphere follows the ROUNDED value (a -1e-12 deg is 0, N/E)."""
     _num(s, what, v_deg, 0, -limit, limit)
     d = DECIMALS["minutes"]
     total = round(abs(v_deg) * 60.0 * 10**d)
     deg, rest = divmod(total, 60 * 10**d)
-    return f"{deg:0{width}d}{rest / 10**d:0{3 + d}.{d}f}"
+    return [f"{deg:0{width}d}{rest / 10**d:0{3 + d}.{d}f}", hemi[1] if v_deg < 0 and total else hemi[0]]
 
 
 def _latlon(s: Sentence, lat: float | None, lon: float | None) -> list[str]:
@@ -70,12 +72,7 @@ def _latlon(s: Sentence, lat: float | None, lon: float | None) -> list[str]:
         return ["", "", "", ""]
     if lat is None or lon is None:
         raise FieldError(f"{s.TYPE} lat_deg={lat!r} lon_deg={lon!r}: give both or neither")
-    return [
-        _dm(s, "lat_deg", lat, 90.0, 2),
-        "N" if lat >= 0 else "S",
-        _dm(s, "lon_deg", lon, 180.0, 3),
-        "E" if lon >= 0 else "W",
-    ]
+    return [*_dm(s, "lat_deg", lat, 90.0, 2, "NS"), *_dm(s, "lon_deg", lon, 180.0, 3, "EW")]
 
 
 def _time(t: dt.time | None) -> str:
