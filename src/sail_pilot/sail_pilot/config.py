@@ -121,6 +121,8 @@ class PilotConfig(Validated):
     periods: TaskPeriods = field(default_factory=TaskPeriods, metadata={"nested": TaskPeriods})
     replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
                                               "(False: wait for the next course task, as the SeaLeon)")
+    maneuver_done_tol_rad: float = param(math.radians(15.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",
+                                         doc="a tack/jibe is over once the heading is this close to the new one")
     dead_reckoning_max_s: float = param(30.0, lo=0.0, hi=3600.0, unit="s",
                                         doc="between GPS fixes the position is advanced by the GPS velocity "
                                             "for at most this long")

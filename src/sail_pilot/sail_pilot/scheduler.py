@@ -102,6 +102,11 @@ class TaskScheduler:
         task = self.task(name)
         task.phase_s, task.k = now_s, 0
 
+    def reschedule(self, name: str, next_due_s: float) -> None:
+        """Move a task's next timestamp to ``next_due_s``; later runs follow every period from there."""
+        task = self.task(name)
+        task.phase_s, task.k = float(next_due_s), 0
+
     def task(self, name: str) -> Task:
         try:
             return self._tasks[name]
