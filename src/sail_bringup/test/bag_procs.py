@@ -3,8 +3,9 @@
 ``pub``: publish ``--count`` sensor_msgs/NavSatFix at ``--rate`` Hz on ``--topic``. Message i has
 ``header.stamp = (i, 0)``, ``latitude = 10 + i*1e-6``, ``longitude = -20 - i*1e-6``,
 ``altitude = 0.5*i``, ``position_covariance[0] = i`` and ``frame_id = "gps"``: see :func:`expected`.
-``sub``: receive NavSatFix on ``--topic`` until ``--count`` arrived or ``--idle-timeout`` passed,
-then write ``[[seq, recv_monotonic_ns], ...]`` to ``--out`` (JSON).
+``sub``: receive NavSatFix (or ``--kind clock``: /clock) on ``--topic`` until ``--count`` arrived or
+``--idle-timeout`` passed, then write ``[[seq or clock_ns, recv_monotonic_ns], ...]`` to ``--out`` (JSON).
+Receive times are CLOCK_MONOTONIC, the same clock in every process of the machine.
 """
 
 from __future__ import annotations
@@ -44,8 +45,9 @@ def pub(args: argparse.Namespace) -> int:
         msg = NavSatFix()
         msg.header.frame_id = "gps"
         msg.status.status = 0  # STATUS_FIX
-        print(f"publishing {args.count} at {args.rate} Hz (subscribers {pubr.get_subscription_count()})", flush=True)
         t0 = time.monotonic()
+        print(f"publishing {args.count} at {args.rate} Hz (subscribers {pubr.get_subscription_count()}) "
+              f"t0_monotonic={t0:.6f}", flush=True)
         i = 0
         try:
             while i < args.count:
@@ -79,10 +81,19 @@ def sub(args: argparse.Namespace) -> int:
     got: list[tuple[int, int]] = []
     with ros_session():
         node = rclpy.create_node("bag_test_sub")
-        node.create_subscription(
-            NavSatFix, args.topic, lambda m: got.append((m.header.stamp.sec, time.monotonic_ns())),
-            _qos(args.qos, args.depth),
-        )
+        if args.kind == "clock":
+            from rosgraph_msgs.msg import Clock
+
+            node.create_subscription(
+                Clock, args.topic,
+                lambda m: got.append((m.clock.sec * 1_000_000_000 + m.clock.nanosec, time.monotonic_ns())),
+                _qos(args.qos, args.depth),
+            )
+        else:
+            node.create_subscription(
+                NavSatFix, args.topic, lambda m: got.append((m.header.stamp.sec, time.monotonic_ns())),
+                _qos(args.qos, args.depth),
+            )
         print("subscribed", flush=True)
         last = time.monotonic()
         start = last
@@ -118,6 +129,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--linger", type=float, default=5.0)
     p.add_argument("--idle-timeout", type=float, default=10.0)
     p.add_argument("--out", default="received.json")
+    p.add_argument("--kind", choices=("navsat", "clock"), default="navsat",
+                   help="sub: NavSatFix (records header.stamp.sec) or rosgraph_msgs/Clock (records clock ns)")
     args = p.parse_args(argv)
     return pub(args) if args.mode == "pub" else sub(args)
 
