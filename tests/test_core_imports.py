@@ -52,6 +52,16 @@ CORE_MODULES = [
     "sail_bringup.mission.loader",
     "sail_bringup.mission.overrides",
     "sail_bringup.mission.model",
+    # sail_bringup experiment sweeps
+    "sail_bringup.sweep",
+    "sail_bringup.sweep.experiment",
+    "sail_bringup.sweep.plan",
+    "sail_bringup.sweep.runner",
+    "sail_bringup.sweep.executors",
+    "sail_bringup.sweep.results",
+    "sail_bringup.sweep.table",
+    "sail_bringup.sweep.plots",
+    "sail_bringup.sweep.driver",
 ]
 
 

@@ -27,6 +27,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "sail_bringup.cli.doctor",
     "sail_bringup.cli.params",
     "sail_bringup.cli.bag",
+    "sail_bringup.cli.sweep",
 )
 """Module paths of the subcommands, in the order ``--help`` lists them."""
 

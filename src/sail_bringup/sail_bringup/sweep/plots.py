@@ -1,0 +1,124 @@
+"""Sweep figures: the trajectories overlaid per setting (paper 2 figs. 6 and 8) and the VMG over time
+(fig. 7), from the decimated tracks the runs return. Matplotlib (Agg) is imported only when plotting.
+Map frame ENU, metres; VMG towards the active mark, m/s. No rclpy import.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from sail_bringup.sweep.plan import RunSpec
+from sail_bringup.sweep.runner import RunRecord
+
+VMG_GRID_STEP_S = 5.0
+VMG_SMOOTH_S = 60.0
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _groups(runs: Sequence[RunSpec], records: Mapping[str, RunRecord]) -> list[tuple[str, list[RunRecord]]]:
+    """(setting label, its completed records with a track), in grid order."""
+    out: dict[int, tuple[str, list[RunRecord]]] = {}
+    for spec in sorted(runs, key=lambda r: r.run_id):
+        _, recs = out.setdefault(spec.setting.index, (spec.setting.label, []))
+        rec = records[spec.run_id]
+        if rec.get("status") == "ok" and rec.get("track", {}).get("t_s"):
+            recs.append(rec)
+    return [out[k] for k in sorted(out)]
+
+
+def plot_trajectories(path: Path, runs: Sequence[RunSpec], records: Mapping[str, RunRecord],
+                      marks: Sequence[tuple[str, float, float, float]], start_enu_m: tuple[float, float],
+                      title: str, dpi: int = 80) -> None:
+    """Every run's track, one colour per setting (all its seeds overlaid), with the marks and their radii."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.0, 7.0), dpi=dpi)
+    cmap = plt.get_cmap("tab10")
+    for k, (label, recs) in enumerate(_groups(runs, records)):
+        color = cmap(k % 10)
+        for j, rec in enumerate(recs):
+            tr = rec["track"]
+            ax.plot(tr["east_m"], tr["north_m"], "-", color=color, lw=0.9, alpha=0.55,
+                    label=f"{label} ({len(recs)} runs)" if j == 0 else None)
+    ax.plot([start_enu_m[0]], [start_enu_m[1]], "o", color="black", label="start")
+    for name, e, n, r in marks:
+        ax.add_patch(plt.Circle((e, n), r, fill=False, color="tab:red", lw=1.2))
+        ax.plot([e], [n], "x", color="tab:red")
+        ax.annotate(name, (e, n), textcoords="offset points", xytext=(6, 6), color="tab:red")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("east (m)")
+    ax.set_ylabel("north (m)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def vmg_on_grid(recs: Sequence[RunRecord], step_s: float = VMG_GRID_STEP_S,
+                smooth_s: float = VMG_SMOOTH_S) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(t_s, mean, sd, n): each run's VMG resampled every ``step_s``, smoothed by a ``smooth_s`` moving
+    average, then the mean and sd over the runs still sailing at each time (``n`` of them)."""
+    t_end = max((rec["track"]["t_s"][-1] for rec in recs), default=0.0)
+    t = np.arange(0.0, t_end + step_s / 2, step_s)
+    grid = np.full((len(recs), len(t)), np.nan)
+    w = max(1, round(smooth_s / step_s))
+    kernel = np.ones(w) / w
+    for i, rec in enumerate(recs):
+        ts, v = np.asarray(rec["track"]["t_s"]), np.asarray(rec["track"]["vmg_mps"])
+        ok = np.isfinite(v)
+        if ok.sum() < 2:
+            continue
+        inside = (t >= ts[ok][0]) & (t <= ts[ok][-1])
+        y = np.interp(t[inside], ts[ok], v[ok])
+        if len(y) >= w:
+            pad = np.pad(y, (w // 2, w - 1 - w // 2), mode="edge")
+            y = np.convolve(pad, kernel, mode="valid")
+        grid[i, inside] = y
+    n = np.sum(np.isfinite(grid), axis=0)
+    with warnings.catch_warnings():  # all-nan columns (no run at that time) give nan, silently
+        warnings.simplefilter("ignore", RuntimeWarning)
+        mean = np.nanmean(grid, axis=0)
+        sd = np.where(n > 1, np.nanstd(grid, axis=0, ddof=1), 0.0)
+    return t, mean, sd, n
+
+
+def plot_vmg(path: Path, runs: Sequence[RunSpec], records: Mapping[str, RunRecord], title: str,
+             mean_marks_s: Mapping[str, Sequence[float]] | None = None, dpi: int = 80) -> None:
+    """Mean VMG towards the active mark over time per setting (± sd band over the seeds)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(9.0, 4.5), dpi=dpi)
+    cmap = plt.get_cmap("tab10")
+    for k, (label, recs) in enumerate(_groups(runs, records)):
+        if not recs:
+            continue
+        color = cmap(k % 10)
+        t, mean, sd, _ = vmg_on_grid(recs)
+        ax.plot(t, mean, "-", color=color, lw=1.3, label=f"{label} (mean of {len(recs)})")
+        if len(recs) > 1:
+            ax.fill_between(t, mean - sd, mean + sd, color=color, alpha=0.15, lw=0)
+        for tm in (mean_marks_s or {}).get(label, []):
+            if math.isfinite(tm):
+                ax.axvline(tm, color=color, ls="--", lw=0.8)
+    ax.axhline(0.0, color="black", lw=0.5)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(f"VMG to the active mark (m/s, {VMG_SMOOTH_S:.0f} s mean)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower left", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
