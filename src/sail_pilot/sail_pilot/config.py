@@ -121,6 +121,10 @@ class PilotConfig(Validated):
     periods: TaskPeriods = field(default_factory=TaskPeriods, metadata={"nested": TaskPeriods})
     replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
                                               "(False: wait for the next course task, as the SeaLeon)")
+    hold_inside_mark: bool = flag(True, doc="inside the active mark's circle, luff head to wind with the sheet "
+                                            "eased until the mark is validated (N fixes need time inside)")
+    hold_radius_fraction: float = param(0.8, lo=0.1, hi=1.0, unit="",
+                                        doc="hold once the dead-reckoned position is this deep inside the radius")
     maneuver_done_tol_rad: float = param(math.radians(15.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",
                                          doc="a tack/jibe is over once the heading is this close to the new one")
     dead_reckoning_max_s: float = param(30.0, lo=0.0, hi=3600.0, unit="s",

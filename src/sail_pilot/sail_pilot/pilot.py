@@ -20,6 +20,11 @@ log      snapshot the state (:meth:`Pilot.drain_log`)                    5 s
 =======  ======================================================================
 
 When a mark is validated the course is selected at once (``replan_on_waypoint``).
+Because a mark needs N consecutive fixes inside its circle (50 s at the default
+GPS period, more than a boat takes to cross a 25 m circle), the pilot holds
+inside it (``hold_inside_mark``, mode ``holding``): once the dead-reckoned
+position is within ``hold_radius_fraction`` of the radius, it luffs head to
+wind with the sheet eased until the mark is validated or the boat drifts out.
 Between fixes the position is dead-reckoned with the GPS velocity. Events
 (waypoints, tacks and jibes, mode changes, watchdog overruns, mission done)
 are collected for :meth:`Pilot.drain_events`.
@@ -228,7 +233,9 @@ class Pilot:
         if self.waypoints.done:
             self._events.append(MissionComplete(now_s, len(self.waypoints.marks)))
             self._set_mode(now_s, "done", "last mark validated")
-        elif self.config.replan_on_waypoint:
+            return
+        self.strategy.new_leg(now_s)
+        if self.config.replan_on_waypoint:
             self._select_course(now_s, "waypoint validated")
             self.scheduler.reschedule("course", now_s + self.scheduler.task("course").period_s)
 
@@ -244,7 +251,8 @@ class Pilot:
         self._select_course(now_s, "course task")
 
     def _run_rudder(self, now_s: float) -> None:
-        if not self.done:
+        holding = self._holding(now_s)
+        if not self.done and not holding:
             sit = self.situation(now_s)
             d = self.strategy.monitor(sit) if sit is not None else None
             if d is not None:
@@ -252,19 +260,33 @@ class Pilot:
         yaw = self.yaw_enu_rad
         if yaw is not None:
             desired = self.desired_yaw_enu_rad if self.decision is not None else yaw
+            if holding and self.wind_estimate is not None:
+                desired = self.wind_estimate.from_enu_rad
             speed = self.fix.sog_mps if self.fix is not None else None
             self.rudder_rad = self.heading.update(now_s, yaw, desired, speed, self.yaw_rate_radps)
             if self.maneuvering and abs(wrap_pi(desired - yaw)) < self.config.maneuver_done_tol_rad:
                 self.maneuvering = None
-                self._set_mode(now_s, self.strategy_mode, "maneuver done")
+                if not holding:
+                    self._set_mode(now_s, self.strategy_mode, "maneuver done")
         self.actuators.set_rudder(self.rudder_rad)
         w = self.wind_estimate
-        if self.done:
-            self.sheet_rad, self.sheet_source = self.config.sail.done_sheet_rad, "done"
+        if self.done or holding:
+            self.sheet_rad, self.sheet_source = self.config.sail.done_sheet_rad, "done" if self.done else "holding"
         elif w is not None and yaw is not None:
             cmd = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad)
             self.sheet_rad, self.sheet_source = cmd.sheet_rad, cmd.source
         self.actuators.set_sheet(self.sheet_rad)
+
+    def _holding(self, now_s: float) -> bool:
+        """Whether to hold inside the active mark now (and switch the mode label in and out of ``holding``)."""
+        mark, pos = self.waypoints.active, self.position_enu_m(now_s)
+        inside = self.config.hold_inside_mark and mark is not None and pos is not None and \
+            mark.distance_m(*pos) <= self.config.hold_radius_fraction * mark.radius_m
+        if inside:
+            self._set_mode(now_s, "holding", f"inside {mark.name or 'the mark'}")
+        elif self.mode == "holding":
+            self._set_mode(now_s, self.strategy_mode, "left the mark's circle")
+        return inside
 
     def _run_log(self, now_s: float) -> None:
         self._log.append(self.status(now_s))
@@ -283,6 +305,8 @@ class Pilot:
             from_yaw = prev.desired_yaw_enu_rad if prev is not None else (self.yaw_enu_rad or 0.0)
             self._events.append(ManeuverStarted(now_s, d.maneuver, from_yaw, d.desired_yaw_enu_rad))
             self.maneuvering = d.maneuver
+        if self.mode == "holding":
+            return
         if self.maneuvering and d.mode not in ("tacking", "jibing", "recovery"):
             mode = "tacking" if self.maneuvering == "tack" else "jibing"
         else:

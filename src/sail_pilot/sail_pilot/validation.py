@@ -160,7 +160,7 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | T | None, where: str = 
     try:
         return cls(**kwargs)
     except PilotConfigError as e:
-        raise PilotConfigError(f"{prefix}{e}") from None
+        raise type(e)(f"{prefix}{e}") from None
 
 
 def _user_names(fs: Any) -> list[str]:

@@ -31,7 +31,7 @@ from sail_pilot.polar import Polar
 from sail_pilot.validation import Validated, from_mapping
 from sail_pilot.waypoints import Mark
 
-MODES = ("init", "upwind", "direct", "downwind", "tacking", "jibing", "recovery", "done")
+MODES = ("init", "upwind", "direct", "downwind", "tacking", "jibing", "recovery", "holding", "done")
 """Every mode string a strategy or the pilot may report."""
 
 
@@ -127,6 +127,10 @@ class GuidanceStrategy(Protocol):
         """Forget the state (new mission, new leg list)."""
         ...
 
+    def new_leg(self, stamp_s: float) -> None:
+        """A mark was validated (the boat may have been held, stopped, inside its circle)."""
+        ...
+
 
 def side_of(twa_rad: float, default: int = 1) -> int:
     """+1 for port tack (wind over port, twa > 0), -1 for starboard, ``default`` head to wind/dead astern."""
@@ -158,6 +162,9 @@ class StrategyBase:
 
     def reset(self) -> None:
         self.last = None
+
+    def new_leg(self, stamp_s: float) -> None:
+        """Default: nothing to forget at a leg change."""
 
     def _commit(self, sit: Situation, yaw_enu_rad: float, mode: str, reason: str = "",
                 maneuver: str | None = None) -> Decision:

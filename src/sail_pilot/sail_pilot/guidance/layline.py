@@ -113,6 +113,13 @@ class LaylineStrategy(StrategyBase):
         self.wind_ref_rad: float | None = None
         self.maneuver_times_s: list[float] = []
 
+    def new_leg(self, stamp_s: float) -> None:
+        """A new leg: a stop while held inside the mark is not being stuck, and no maneuver is pending.
+        The side and the time of the last maneuver are kept (the minimum interval spans legs)."""
+        self.stuck_since_s = None
+        self.maneuver = None
+        self.recovery_until_s = None
+
     def angles(self, tws_mps: float) -> tuple[float, float]:
         """(beat, run) true wind angles, rad, for this wind speed."""
         p = self.params

@@ -1,0 +1,164 @@
+"""The composed pilot in closed loop with a toy kinematic boat; ports, tasks, events, config."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+
+from sail_pilot.config import PilotConfig, TaskPeriods
+from sail_pilot.errors import PilotConfigError, UnknownStrategyError
+from sail_pilot.waypoints import Mark
+
+UPWIND = [Mark(0.0, 600.0, 25.0, "top")]
+
+
+def _cfg(strategy: str, **kw) -> PilotConfig:
+    return PilotConfig.from_dict({"strategy": strategy, **kw})
+
+
+def test_layline_beats_sealeon_upwind(toy) -> None:
+    polar = toy.polar()
+    runs = {s: toy.sail(_cfg(s), UPWIND, yaw_deg=20.0, polar=polar) for s in ("sealeon", "layline")}
+    t = {s: r.times("waypoint") for s, r in runs.items()}
+    tacks = {s: len(r.times("tack")) for s, r in runs.items()}
+    print("validation times", t, "tacks", tacks)
+    assert len(t["sealeon"]) == 1 and len(t["layline"]) == 1
+    assert t["layline"][0] < 0.95 * t["sealeon"][0]
+    assert tacks["layline"] <= 3 < tacks["sealeon"]
+
+
+def test_all_three_finish_upwind_and_alves_stays_in_its_band(toy) -> None:
+    hw = 40.0
+    run = toy.sail(_cfg("alves", strategy_params={"band_half_width_m": hw}), UPWIND, yaw_deg=-20.0,
+                   polar=toy.polar())
+    assert run.times("waypoint"), "alves did not reach the mark"
+    worst = max(abs(e) for _, e, n in run.boat.track)  # the leg runs north from (0, 0): |east| is the xte
+    print("alves worst cross-track", worst)
+    assert worst <= 1.1 * hw
+    assert worst > 0.7 * hw  # it does use the band
+    assert len(run.times("tack")) >= 4
+
+
+def test_downwind_leg_with_each_strategy(toy) -> None:
+    marks = [Mark(0.0, -700.0, 25.0, "bottom")]
+    for s in ("sealeon", "layline", "alves"):
+        run = toy.sail(_cfg(s), marks, yaw_deg=-60.0, polar=toy.polar(), duration_s=2000.0)
+        assert len(run.times("waypoint")) == 1, s
+        modes = {e.new_mode for e in run.events if e.kind == "mode"}
+        assert "downwind" in modes, (s, modes)
+
+
+def test_windward_leeward_course_events_and_done(toy) -> None:
+    marks = [Mark(0.0, 400.0, 25.0, "W"), Mark(0.0, -100.0, 25.0, "L")]
+    run = toy.sail(_cfg("layline"), marks, yaw_deg=30.0, polar=toy.polar(), duration_s=4000.0)
+    wp = [e for e in run.events if e.kind == "waypoint"]
+    assert [e.name for e in wp] == ["W", "L"] and run.pilot.done and run.pilot.mode == "done"
+    assert run.events[-1].kind == "done" or run.events[-2].kind == "done"
+    assert wp[0].stamp_s % 10.0 == pytest.approx(0.0)  # validated on a GPS task run
+    # after the windward mark the course is selected at once, not at the next course task
+    after = [e for e in run.events if e.kind == "mode" and e.stamp_s == wp[0].stamp_s]
+    assert after and after[0].new_mode in ("downwind", "direct", "jibing")
+    rows = [e.as_row() for e in run.events]
+    assert all(set(r) == {"stamp_s", "kind", "detail"} and "," not in r["detail"] for r in rows)
+    assert run.boat.sheet_rad == pytest.approx(math.pi / 2)  # eased out once done
+
+
+def test_layline_never_tacks_twice_within_its_interval_with_gusts_and_noise(toy) -> None:
+    interval = 40.0
+    marks = [Mark(0.0, 700.0, 25.0, "top")]
+    for seed in (1, 2, 3):
+        run = toy.sail(_cfg("layline", strategy_params={"min_tack_interval_s": interval}), marks, yaw_deg=30.0,
+                       polar=toy.polar(), noise=True, gust_sigma_rad=math.radians(2.0), seed=seed)
+        times = sorted(run.times("tack") + run.times("jibe"))
+        gaps = [b - a for a, b in itertools.pairwise(times)]
+        assert run.times("waypoint"), f"seed {seed}: mark not reached"
+        assert all(g >= interval for g in gaps), (seed, gaps)
+
+
+def test_task_periods_drive_the_sensor_reads(toy) -> None:
+    counts = {"gps": 0, "wind": 0, "compass": 0, "rudder": 0, "sheet": 0}
+    boat = toy.Boat(__import__("sail_pilot.waypoints").waypoints.Origin(43.0, 5.0), math.pi / 2, 5.0)
+
+    class Counting:
+        def read_gps(self):
+            counts["gps"] += 1
+            return boat.read_gps()
+
+        def read_wind(self):
+            counts["wind"] += 1
+            return boat.read_wind()
+
+        def read_compass(self):
+            counts["compass"] += 1
+            return boat.read_compass()
+
+        def set_rudder(self, r):
+            counts["rudder"] += 1
+
+        def set_sheet(self, s):
+            counts["sheet"] += 1
+
+    from sail_pilot.pilot import Pilot
+    from sail_pilot.waypoints import Origin
+
+    port = Counting()
+    cfg = PilotConfig(periods=TaskPeriods(compass_s=1.0, gps_s=2.0, wind_s=4.0, rudder_s=0.5))
+    pilot = Pilot(cfg, UPWIND, Origin(43.0, 5.0), port, port)
+    while (t := pilot.next_due_s()) <= 20.0:
+        pilot.run_due(t)
+    assert counts == {"gps": 11, "wind": 6, "compass": 21, "rudder": 41, "sheet": 41}
+    assert len(pilot.drain_log()) == 5  # log every 5 s: 0, 5, 10, 15, 20
+
+
+def test_no_sensors_yet_is_safe_and_a_task_cost_overrun_is_reported() -> None:
+    from sail_pilot.pilot import Pilot
+    from sail_pilot.waypoints import Origin
+
+    class Silent:
+        rudder = None
+
+        def read_gps(self):
+            return None
+
+        def read_wind(self):
+            return None
+
+        def read_compass(self):
+            return None
+
+        def set_rudder(self, r):
+            self.rudder = r
+
+        def set_sheet(self, s):
+            pass
+
+    port = Silent()
+    pilot = Pilot(PilotConfig(), UPWIND, Origin(0.0, 0.0), port, port,
+                  cost_model=lambda task: 2.0 if task == "rudder" else 0.001)
+    pilot.run_due(0.0)
+    assert port.rudder == 0.0 and pilot.mode == "init" and pilot.desired_yaw_enu_rad is None
+    evs = pilot.drain_events()
+    assert [(e.kind, e.task, e.reason) for e in evs] == [("watchdog", "rudder", "duration")]
+    assert math.isnan(pilot.status(0.0).east_m)
+
+
+def test_pilot_config_from_dict_names_bad_fields() -> None:
+    cfg = PilotConfig.from_dict({"strategy": "sealeon", "strategy_params": {"dead_zone_deg": 40},
+                                 "periods": {"compass_s": 1.0}, "heading": {"max_rudder_deg": 30}})
+    assert cfg.periods.compass_s == 1.0 and cfg.heading.max_rudder_rad == pytest.approx(math.radians(30))
+    with pytest.raises(UnknownStrategyError, match="known: alves, layline, sealeon"):
+        PilotConfig.from_dict({"strategy": "fastest"})
+    with pytest.raises(PilotConfigError, match=r"pilot\.periods: TaskPeriods: unknown key 'kompass_s'; allowed: "
+                                               r"compass_s, rudder_s"):
+        PilotConfig.from_dict({"periods": {"kompass_s": 1.0}})
+    with pytest.raises(PilotConfigError, match=r"pilot\.periods: TaskPeriods\.gps_s = 0 is outside \[0\.001, 3600\] s"):
+        PilotConfig.from_dict({"periods": {"gps_s": 0}})
+    with pytest.raises(PilotConfigError, match=r"WindEstimatorConfig\.source = 'relative' is not allowed; "
+                                               r"allowed: true, apparent"):
+        PilotConfig.from_dict({"wind": {"source": "relative"}})
+    with pytest.raises(PilotConfigError, match=r"replan_on_waypoint = 'yes' must be true or false"):
+        PilotConfig.from_dict({"replan_on_waypoint": "yes"})
+    with pytest.raises(PilotConfigError, match=r"layline parameters: LaylineParams\.stuck_speed_mps = 99"):
+        PilotConfig.from_dict({"strategy_params": {"stuck_speed_mps": 99}})
