@@ -156,3 +156,26 @@ def play_options(args: argparse.Namespace) -> PlayOptions:
         ack_timeout_s=_positive("--ack-timeout", args.ack_timeout),
         progress=not args.no_progress,
     )
+
+
+def split_ros_args(argv: list[str]) -> tuple[list[str], list[str]]:
+    """Split ``[prog, *opts, --ros-args, *ros, --, *more]`` into (our options, ``[prog, --ros-args, ...]``).
+
+    rclpy's own ``remove_ros_args`` would also eat ``OLD:=NEW`` values of ``--remap`` (legacy remap
+    syntax), so only explicit ``--ros-args`` sections go to rclpy.
+    """
+    prog, rest = argv[:1], argv[1:]
+    ours: list[str] = []
+    ros: list[str] = []
+    i = 0
+    while i < len(rest):
+        if rest[i] == "--ros-args":
+            j = i + 1
+            while j < len(rest) and rest[j] != "--":
+                j += 1
+            ros += rest[i:j]
+            i = j + 1
+        else:
+            ours.append(rest[i])
+            i += 1
+    return ours, prog + ros

@@ -21,7 +21,7 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 
 from sail_bringup.bag.errors import UnknownTypeError
-from sail_bringup.bag.options import PlayOptions, add_play_arguments, play_options
+from sail_bringup.bag.options import PlayOptions, add_play_arguments, play_options, split_ros_args
 from sail_bringup.bag.pacing import Pacer, offset_start_ns
 from sail_bringup.bag.qos import playback_choice
 from sail_bringup.bag.reader import BagReader, open_bag
@@ -157,12 +157,11 @@ def run(options: PlayOptions, ros_args: Sequence[str] | None = None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from rclpy.utilities import remove_ros_args
-
     full = list(sys.argv if argv is None else [sys.argv[0], *argv])
-    args = build_parser().parse_args(remove_ros_args(full)[1:])
+    ours, ros_args = split_ros_args(full)
+    args = build_parser().parse_args(ours)
     try:
-        return run(play_options(args), full)
+        return run(play_options(args), ros_args)
     except SailbotError as exc:
         print(f"bag_player: error: {exc}", file=sys.stderr)
         return 2

@@ -24,7 +24,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
 from sail_bringup.bag.errors import UnknownTypeError
-from sail_bringup.bag.options import RecordOptions, add_record_arguments, record_options
+from sail_bringup.bag.options import RecordOptions, add_record_arguments, record_options, split_ros_args
 from sail_bringup.bag.qos import make_qos, recording_choice
 from sail_bringup.bag.writer import BagWriter
 from sail_msgs_py.rosutil import spin_node
@@ -181,10 +181,9 @@ def run(options: RecordOptions, ros_args: Sequence[str] | None = None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from rclpy.utilities import remove_ros_args
-
     full = list(sys.argv if argv is None else [sys.argv[0], *argv])
-    args = build_parser().parse_args(remove_ros_args(full)[1:])
+    ours, ros_args = split_ros_args(full)
+    args = build_parser().parse_args(ours)
     try:
         options = record_options(args)
     except Exception as exc:
@@ -194,7 +193,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"bag_recorder: error: {exc}", file=sys.stderr)
             return 2
         raise
-    return run(options, full)
+    return run(options, ros_args)
 
 
 if __name__ == "__main__":
