@@ -62,6 +62,24 @@ CORE_MODULES = [
     "sail_bringup.sweep.table",
     "sail_bringup.sweep.plots",
     "sail_bringup.sweep.driver",
+    # sail_pilot core (waypoints, guidance, control, scheduler)
+    "sail_pilot",
+    "sail_pilot.errors",
+    "sail_pilot.validation",
+    "sail_pilot.config",
+    "sail_pilot.events",
+    "sail_pilot.waypoints",
+    "sail_pilot.scheduler",
+    "sail_pilot.polar",
+    "sail_pilot.wind_estimator",
+    "sail_pilot.heading_controller",
+    "sail_pilot.sail_controller",
+    "sail_pilot.guidance",
+    "sail_pilot.guidance.base",
+    "sail_pilot.guidance.alves",
+    "sail_pilot.guidance.sealeon",
+    "sail_pilot.guidance.layline",
+    "sail_pilot.pilot",
 ]
 
 
