@@ -9,7 +9,8 @@ checks every field, so a bad value fails at construction with a message like::
 :func:`from_mapping` builds a dataclass from a plain dict (a parsed YAML
 section). Unknown keys are refused with the list of allowed ones, and a key
 ``x_deg`` is accepted for a field ``x_rad`` (converted to radians): degrees
-only exist at this user-facing edge. Nested sections are built recursively.
+only exist at this user-facing edge; likewise ``x_kn`` (knots) for ``x_mps``.
+Nested sections are built recursively.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from collections.abc import Mapping
 from dataclasses import MISSING, Field, dataclass, field, fields
 from typing import Any, TypeVar
 
+from sail_msgs_py.frames import knots_to_mps
 from sail_pilot.errors import PilotConfigError
 
 T = TypeVar("T")
@@ -131,7 +133,7 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | T | None, where: str = 
     """Build the dataclass ``cls`` from a mapping (or return an instance unchanged).
 
     ``where`` prefixes error messages (e.g. ``"missions/default.yaml: pilot.heading"``).
-    Keys ``name_deg`` are converted to fields ``name_rad``. Unknown keys are refused.
+    Keys ``name_deg`` become fields ``name_rad``, ``name_kn`` fields ``name_mps``. Unknown keys are refused.
     """
     if data is None:
         data = {}
@@ -144,15 +146,17 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | T | None, where: str = 
     kwargs: dict[str, Any] = {}
     for key, value in data.items():
         name = key
-        if key not in known and isinstance(key, str) and key.endswith("_deg") and key[:-4] + "_rad" in known:
-            name = key[:-4] + "_rad"
-            if isinstance(value, (int, float)) and not isinstance(value, bool):
-                value = math.radians(value)
+        for suffix, si, convert in _EDGE_UNITS:
+            if key not in known and isinstance(key, str) and key.endswith(suffix) \
+                    and key[: -len(suffix)] + si in known:
+                name = key[: -len(suffix)] + si
+                if isinstance(value, (int, float)) and not isinstance(value, bool):
+                    value = convert(value)
         if name not in known:
             allowed = ", ".join(_user_names(known.values()))
             raise PilotConfigError(f"{prefix}{cls.__name__}: unknown key {key!r}; allowed: {allowed}")
         if name in kwargs:
-            raise PilotConfigError(f"{prefix}{cls.__name__}: {key!r} given twice (as _deg and _rad)")
+            raise PilotConfigError(f"{prefix}{cls.__name__}: {key!r} given twice (in two units)")
         f = known[name]
         if "nested" in f.metadata:
             value = from_mapping(f.metadata["nested"], value, f"{where}.{name}" if where else name)
@@ -163,8 +167,12 @@ def from_mapping(cls: type[T], data: Mapping[str, Any] | T | None, where: str = 
         raise type(e)(f"{prefix}{e}") from None
 
 
+_EDGE_UNITS = (("_deg", "_rad", math.radians), ("_kn", "_mps", knots_to_mps))
+
+
 def _user_names(fs: Any) -> list[str]:
     out = []
     for f in fs:
-        out.append(f"{f.name} (or {f.name[:-4]}_deg)" if f.name.endswith("_rad") else f.name)
+        alt = [f.name[: -len(si)] + suffix for suffix, si, _ in _EDGE_UNITS if f.name.endswith(si)]
+        out.append(f"{f.name} (or {alt[0]})" if alt else f.name)
     return out

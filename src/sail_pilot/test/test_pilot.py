@@ -148,6 +148,12 @@ def test_pilot_config_from_dict_names_bad_fields() -> None:
     cfg = PilotConfig.from_dict({"strategy": "sealeon", "strategy_params": {"dead_zone_deg": 40},
                                  "periods": {"compass_s": 1.0}, "heading": {"max_rudder_deg": 30}})
     assert cfg.periods.compass_s == 1.0 and cfg.heading.max_rudder_rad == pytest.approx(math.radians(30))
+    cfg = PilotConfig.from_dict({"heading": {"ref_speed_kn": 4.0}, "strategy_params": {"stuck_speed_kn": 0.5}})
+    assert cfg.heading.ref_speed_mps == pytest.approx(4.0 * 1852 / 3600)
+    with pytest.raises(PilotConfigError, match=r"HeadingControllerConfig: 'kp_deg' given|unknown key 'kp_deg'"):
+        PilotConfig.from_dict({"heading": {"kp_deg": 1.0}})
+    with pytest.raises(PilotConfigError, match="given twice"):
+        PilotConfig.from_dict({"heading": {"max_rudder_deg": 30, "max_rudder_rad": 0.5}})
     with pytest.raises(UnknownStrategyError, match="known: alves, layline, sealeon"):
         PilotConfig.from_dict({"strategy": "fastest"})
     with pytest.raises(PilotConfigError, match=r"pilot\.periods: TaskPeriods: unknown key 'kompass_s'; allowed: "
