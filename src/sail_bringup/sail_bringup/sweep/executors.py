@@ -71,15 +71,16 @@ def run_dask(fn: Callable[[Any], Any], payloads: Sequence[Any], jobs: int = 1,
         futures = client.map(fn, payloads, key=keys, pure=False, retries=0)
         index = {f.key: i for f, i in zip(futures, range(len(futures)), strict=True)}
         try:
-            for fut in as_completed(futures):
-                i = index[fut.key]
-                if fut.status == "finished":
-                    yield i, fut.result(), None
-                elif fut.status == "cancelled":
-                    yield i, None, "dask task cancelled (scheduler or worker lost?)"
-                else:
-                    exc = fut.exception()
-                    yield i, None, f"dask task {fut.status}: {type(exc).__name__}: {exc}"
+            with client.as_current():
+                for fut in as_completed(futures):
+                    i = index[fut.key]
+                    if fut.status == "finished":
+                        yield i, fut.result(), None
+                    elif fut.status == "cancelled":
+                        yield i, None, "dask task cancelled (scheduler or worker lost?)"
+                    else:
+                        exc = fut.exception()
+                        yield i, None, f"dask task {fut.status}: {type(exc).__name__}: {exc}"
         finally:
             client.cancel(futures)
     finally:

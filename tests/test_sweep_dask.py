@@ -1,0 +1,63 @@
+"""``--executor dask``: the same runs on a Dask ``LocalCluster`` (loopback, 2 worker processes) give the
+same results.csv as the local executor; a bad scheduler address is a clear error before any run."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from sail_bringup.cli.main import main
+from sail_bringup.sweep import SweepError, SweepOptions, experiment_from_dict, run_sweep
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "src" / "sail_bringup" / "test"))  # sweep_fakes, for the workers too
+import sweep_fakes  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(processes=True, n_workers=2, threads_per_worker=1, host="127.0.0.1",
+                                  dashboard_address=None) as c:
+        yield c
+
+
+def _exp(tmp_path: Path):
+    base = tmp_path / "tiny.yaml"
+    base.write_text(yaml.safe_dump(sweep_fakes.tiny_mission(duration_s=1000.0)))
+    return experiment_from_dict({"name": "d", "base_mission": str(base),
+                                 "grid": {"pilot.periods.compass_s": [0.5, 5.0]}, "seeds": [1, 2, 13]}, "d.yaml")
+
+
+def test_dask_executor_matches_local(cluster, tmp_path: Path) -> None:
+    assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+    exp = _exp(tmp_path)
+    common = {"engine": "sweep_fakes:fake_engine", "progress": False, "check_external": False, "plots": False}
+    d = run_sweep(exp, tmp_path / "dask", SweepOptions(executor="dask", scheduler=cluster.scheduler_address,
+                                                       **common))
+    loc = run_sweep(exp, tmp_path / "local", SweepOptions(jobs=1, **common))
+    assert d.files["results"].read_bytes() == loc.files["results"].read_bytes()
+    assert d.n_failed == 2  # seed 13 fails in the stand-in engine, on the workers, without sinking the sweep
+    assert (tmp_path / "dask" / "runs" / "s01-r01" / "trajectory.csv").is_file()
+
+
+def test_dask_needs_a_reachable_scheduler(tmp_path: Path, capsys, monkeypatch) -> None:
+    from sail_bringup.sweep import executors
+
+    monkeypatch.setattr(executors, "DASK_CONNECT_TIMEOUT_S", 1.0)
+    exp = _exp(tmp_path)
+    with pytest.raises(SweepError, match=r"--executor dask needs --scheduler ADDR"):
+        run_sweep(exp, tmp_path / "x", SweepOptions(executor="dask", progress=False, check_external=False))
+    with pytest.raises(SweepError, match=r"--scheduler 'tcp://127.0.0.1:9': cannot connect to a Dask "
+                                         r"scheduler within 1 s"):
+        run_sweep(exp, tmp_path / "x", SweepOptions(executor="dask", scheduler="tcp://127.0.0.1:9", progress=False,
+                                                    check_external=False))
+    assert not (tmp_path / "x" / "runs").exists()
+    exp_file = tmp_path / "e.yaml"
+    exp_file.write_text(f"base_mission: {tmp_path / 'tiny.yaml'}\ngrid: {{pilot.periods.compass_s: [1]}}\n"
+                        "seeds: [1]\n")
+    assert main(["sweep", str(exp_file), "--out", str(tmp_path / "y"), "--executor", "dask"]) == 2
+    assert "sailbot sweep: error: --executor dask needs --scheduler ADDR" in capsys.readouterr().err
