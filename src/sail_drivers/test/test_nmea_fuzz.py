@@ -35,8 +35,8 @@ GOOD = [
     emit(Xdr((Transducer("A", 0.6, "D", "SAIL"),)), talker="AG"),
     emit(Mwv(5.5, "R", 7.25), talker="WI"),
 ]
-NUMERIC_FIELD = {0: 1, 1: 1, 2: 0, 3: 0, 4: 4, 5: 5, 6: 0, 7: 0, 8: 0, 9: 1, 10: 0}
-"""For each GOOD line, the index of a numeric field to poison with NaN/inf."""
+NUMERIC_FIELD = {0: 6, 1: 7, 2: 0, 3: 0, 4: 4, 5: 5, 6: 0, 7: 0, 8: 0, 9: 1, 10: 2}
+"""For each GOOD line, the index (among the data fields) of a numeric field to poison with NaN/inf."""
 
 
 def framed(body: str) -> str:
@@ -83,15 +83,14 @@ def wrong_count(draw: st.DrawFn) -> tuple[str, bytes]:
 def non_finite(draw: st.DrawFn) -> tuple[str, bytes]:
     i = draw(st.sampled_from(range(len(GOOD))))
     f = body_fields(GOOD[i])
-    f[1 + NUMERIC_FIELD[i]] = draw(st.sampled_from(["nan", "NaN", "inf", "-inf", "Infinity", "1e309", "1,5"]))
-    text = framed(",".join(f))
-    return ("field_count" if "1,5" in text else "field"), text.encode()
+    f[1 + NUMERIC_FIELD[i]] = draw(st.sampled_from(["nan", "NaN", "inf", "-inf", "Infinity", "1e309", "0x1A"]))
+    return "field", framed(",".join(f)).encode()
 
 
 @st.composite
 def high_bytes(draw: st.DrawFn) -> tuple[str, bytes]:
     g = draw(st.sampled_from(GOOD)).encode()
-    pos = draw(st.integers(1, len(g) - 3))
+    pos = draw(st.integers(1, g.index(b"*")))  # inside the body (after '*' it is a checksum error)
     return "bad_char", g[:pos] + bytes([draw(st.integers(0x80, 0xFF))]) + g[pos:]
 
 
