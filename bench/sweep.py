@@ -1,0 +1,54 @@
+"""Benchmark: wall time of a 40-run sweep with --jobs 1 against --jobs 2 (goal: ratio <= 0.60).
+
+    .venv/bin/python bench/sweep.py [--experiment compass_period] [--seeds 1-8] [--set duration_s=1823]
+
+Runs the in-process engine through :func:`sail_bringup.sweep.run_sweep` twice into a temporary folder
+(no per-run plots, no sweep plots, so it times the runs themselves), checks that both give the same
+results.csv, and prints both wall times and their ratio. Prints figures; asserts nothing about time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from sail_bringup.sweep import SweepOptions, load_experiment, parse_seeds, run_sweep, with_seeds
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--experiment", default="compass_period", help="experiment preset or file")
+    p.add_argument("--seeds", default="1-8", help="seeds (default 1-8: 5 settings x 8 seeds = 40 runs)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--jobs", type=int, nargs="+", default=[1, 2], help="job counts to time (default 1 2)")
+    args = p.parse_args(argv)
+    exp = with_seeds(load_experiment(args.experiment), parse_seeds(args.seeds))
+    print(f"{exp.name}: {exp.n_runs} runs ({len(exp.settings)} settings x {len(exp.seeds)} seeds), "
+          f"overrides {args.overrides or 'none'}; {os.cpu_count()} CPUs; load {os.getloadavg()[0]:.2f}")
+    walls: dict[int, float] = {}
+    texts: dict[int, bytes] = {}
+    with tempfile.TemporaryDirectory(prefix="sailbot-bench-sweep-") as tmp:
+        for jobs in args.jobs:
+            t0 = time.perf_counter()
+            res = run_sweep(exp, Path(tmp) / f"j{jobs}", SweepOptions(jobs=jobs, overrides=args.overrides,
+                                                                       plots=False, progress=True))
+            walls[jobs] = time.perf_counter() - t0
+            texts[jobs] = res.files["results"].read_bytes()
+            sim = sum(r.get("sim_time_s", 0.0) or 0.0 for r in res.records.values() if r.get("status") == "ok")
+            print(f"--jobs {jobs}: {walls[jobs]:.1f} s wall for {len(res.runs)} runs ({res.n_failed} failed), "
+                  f"{walls[jobs] / len(res.runs):.2f} s/run, {sim:.0f} s simulated "
+                  f"({sim / walls[jobs]:.0f}x real time overall)", flush=True)
+    ref = args.jobs[0]
+    for jobs in args.jobs[1:]:
+        ratio = walls[jobs] / walls[ref]
+        print(f"ratio wall(--jobs {jobs}) / wall(--jobs {ref}) = {ratio:.3f} (goal <= 0.60: "
+              f"{'met' if ratio <= 0.60 else 'NOT met'}); results.csv identical: {texts[jobs] == texts[ref]}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,67 @@
+"""``sailbot sweep`` end to end with the real in-process engine, on short runs of the default course:
+--jobs 2, byte-identical results.csv on a re-run, every run's folder, table.md and the plots."""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from sail_bringup.cli.main import main
+
+needs_engine = pytest.mark.skipif(importlib.util.find_spec("sail_bringup.engine.inprocess") is None,
+                                  reason="the in-process engine has not landed yet")
+
+REPO = Path(__file__).resolve().parents[1]
+SHORT_S = 150.0
+
+
+def _sweep(out: Path, *extra: str) -> int:
+    return main(["sweep", "compass_period", "--out", str(out), "--jobs", "2", "--seeds", "1-2",
+                 "--set", f"duration_s={SHORT_S}", "--no-progress", *extra])
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.slow
+@needs_engine
+def test_sweep_cli_jobs2_is_deterministic(tmp_path: Path, capsys) -> None:
+    if not (REPO / "config" / "missions" / "default.yaml").is_file():
+        pytest.skip("config/missions/default.yaml has not landed yet")
+    assert _sweep(tmp_path / "a") == 0
+    printed = capsys.readouterr().out
+    assert "compass_period: 10 runs (10 completed, 0 failed)" in printed and "| compass period (s) |" in printed
+    rows = _rows(tmp_path / "a" / "results.csv")
+    assert len(rows) == 10 and [r["pilot.periods.compass_s"] for r in rows[::2]] == ["0.5", "1", "2", "4", "5"]
+    for r in rows:
+        assert r["status"] == "ok" and r["error"] == ""
+        assert 0.0 < float(r["sim_time_s"]) <= SHORT_S + 1e-6
+        # a real boat moved: at most hull speed (~3.5 m/s for the First Class 8) over the run
+        assert 20.0 < float(r["distance_m"]) < 4.0 * float(r["sim_time_s"])
+    for run in ("s00-r00", "s04-r01"):
+        d = tmp_path / "a" / "runs" / run
+        assert (d / "trajectory.csv").is_file() and (d / "summary.json").is_file() and (d / "mission.yaml").is_file()
+    for png in ("trajectories.png", "vmg.png"):
+        assert 5_000 < (tmp_path / "a" / png).stat().st_size < 200_000
+    assert _sweep(tmp_path / "b", "--no-plots") == 0
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+
+
+def test_sweep_cli_bad_input_exits_2_before_running(tmp_path: Path, capsys) -> None:
+    exp = tmp_path / "bad.yaml"
+    exp.write_text("base_mission: default\ngrid: {pilot.periods.compass_z: [1, 2]}\nseeds: [1]\n")
+    assert main(["sweep", str(exp), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "sailbot sweep: error:" in err and ("unknown key 'compass_z'" in err or "mission 'default'" in err)
+    exp.write_text("base_mission: default\ngrid: {}\nseeds: [1]\n")
+    assert main(["sweep", str(exp), "--out", str(tmp_path / "o")]) == 2
+    assert "grid: is empty" in capsys.readouterr().err
+    exp.write_text("base_mission: nowhere_xyz\ngrid: {pilot.periods.compass_s: [1]}\nseeds: [1]\n")
+    assert main(["sweep", str(exp), "--out", str(tmp_path / "o")]) == 2
+    assert "base_mission: mission 'nowhere_xyz' not found" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
