@@ -53,12 +53,20 @@ def test_sweep_cli_jobs2_is_deterministic(tmp_path: Path, capsys) -> None:
 
 
 def test_sweep_cli_bad_input_exits_2_before_running(tmp_path: Path, capsys) -> None:
+    import sys
+
+    import yaml
+
+    sys.path.insert(0, str(REPO / "src" / "sail_bringup" / "test"))
+    from sweep_fakes import tiny_mission
+
+    (tmp_path / "tiny.yaml").write_text(yaml.safe_dump(tiny_mission()))
     exp = tmp_path / "bad.yaml"
-    exp.write_text("base_mission: default\ngrid: {pilot.periods.compass_z: [1, 2]}\nseeds: [1]\n")
+    exp.write_text("base_mission: tiny.yaml\ngrid: {pilot.periods.compass_z: [1, 2]}\nseeds: [1]\n")
     assert main(["sweep", str(exp), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
     err = capsys.readouterr().err
-    assert "sailbot sweep: error:" in err and ("unknown key 'compass_z'" in err or "mission 'default'" in err)
-    exp.write_text("base_mission: default\ngrid: {}\nseeds: [1]\n")
+    assert "sailbot sweep: error:" in err and "unknown key 'compass_z' under pilot.periods" in err
+    exp.write_text(f"base_mission: {tmp_path / 'tiny.yaml'}\ngrid: {{}}\nseeds: [1]\n")
     assert main(["sweep", str(exp), "--out", str(tmp_path / "o")]) == 2
     assert "grid: is empty" in capsys.readouterr().err
     exp.write_text("base_mission: nowhere_xyz\ngrid: {pilot.periods.compass_s: [1]}\nseeds: [1]\n")

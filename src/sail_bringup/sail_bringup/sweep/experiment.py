@@ -4,7 +4,8 @@ Format::
 
     name: compass_period                 # optional, defaults to the file stem
     description: Paper 2 table 2 ...     # optional
-    base_mission: default                # preset in config/missions/, or a path (relative to this file)
+    base_mission: default                # preset in config/missions/, or a file path (tried relative to this
+                                         # file's folder first, then to the current directory)
     set:                                 # optional: overrides applied to every run (any mission/pilot key)
       duration_s: 1823
     grid:                                # dotted mission key -> list of values; every combination is a setting
@@ -154,7 +155,7 @@ def _base_mission(raw: Any, source: str, base_dir: Path | None) -> str:
     if not isinstance(raw, str) or not raw.strip():
         raise SweepError(f"{source}: base_mission: {raw!r} must be a preset name or a file path")
     p = Path(raw).expanduser()
-    if base_dir is not None and not p.is_absolute() and len(p.parts) > 1 and (base_dir / p).is_file():
+    if base_dir is not None and not p.is_absolute() and (p.suffix or len(p.parts) > 1) and (base_dir / p).is_file():
         return str(base_dir / p)
     try:
         return str(resolve_config("missions", p))
