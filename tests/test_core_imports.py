@@ -80,6 +80,20 @@ CORE_MODULES = [
     "sail_pilot.guidance.sealeon",
     "sail_pilot.guidance.layline",
     "sail_pilot.pilot",
+    # sail_bringup.bag: bag format logic, reader, recover, info, plots (only the two nodes import rclpy)
+    "sail_bringup.bag.errors",
+    "sail_bringup.bag.qos",
+    "sail_bringup.bag.mcapfile",
+    "sail_bringup.bag.writer",
+    "sail_bringup.bag.reader",
+    "sail_bringup.bag.recover",
+    "sail_bringup.bag.info",
+    "sail_bringup.bag.selection",
+    "sail_bringup.bag.pacing",
+    "sail_bringup.bag.options",
+    "sail_bringup.bag.plotdata",
+    "sail_bringup.bag.plot",
+    "sail_bringup.cli.bag",
 ]
 
 
