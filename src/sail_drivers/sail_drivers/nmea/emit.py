@@ -30,32 +30,52 @@ _TALKER_RE = re.compile(r"^[A-Z][A-Z0-9]$")
 _RAD_TO_DEG = 180.0 / math.pi
 
 
-def _num(s: Sentence, what: str, v: float | None, decimals: int, lo: float = -math.inf, hi: float = math.inf) -> str:
-    if v is None:
-        return ""
-    if not isinstance(v, int | float) or not math.isfinite(v) or not lo <= v <= hi:
-        raise FieldError(f"{s.TYPE} {what} = {v!r}: must be a finite number in [{lo:g}, {hi:g}]")
+def _finite(s: Sentence, what: str, v: object) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise FieldError(f"{s.TYPE} {what} = {v!r}: must be a finite number")
+    return float(v)
+
+
+def _fmt(v: float, decimals: int) -> str:
     text = f"{v:.{decimals}f}"
     return text[1:] if text.startswith("-") and not text.strip("-0.") else text  # no "-0.0" on the wire
+
+
+def _num(s: Sentence, what: str, v: float | None, decimals: int, lo: float = -math.inf, hi: float = math.inf) -> str:
+    """A plain number in [lo, hi] (its own unit), or '' for None."""
+    if v is None:
+        return ""
+    if not lo <= _finite(s, what, v) <= hi:
+        raise FieldError(f"{s.TYPE} {what} = {v!r}: must be in [{lo:g}, {hi:g}]")
+    return _fmt(v, decimals)
+
+
+def _deg(s: Sentence, what: str, v_rad: float | None, lo_deg: float = -math.inf, hi_deg: float = math.inf) -> str:
+    """A signed angle given in rad, written in degrees, checked against [lo_deg, hi_deg]; '' for None."""
+    if v_rad is None:
+        return ""
+    deg = math.degrees(_finite(s, what, v_rad))
+    if not lo_deg <= deg <= hi_deg:
+        raise FieldError(f"{s.TYPE} {what} = {v_rad!r} rad ({deg:.1f} deg): must be in [{lo_deg:g}, {hi_deg:g}] deg")
+    return _fmt(deg, DECIMALS["angle"])
 
 
 def _angle360(s: Sentence, what: str, v_rad: float | None) -> str:
     """A compass-style angle (rad, any real) as degrees in [0, 360) with the angle decimals."""
     if v_rad is None:
         return ""
-    _num(s, what, v_rad, 0)
     d = DECIMALS["angle"]
-    deg = round(math.degrees(v_rad) % 360.0, d) % 360.0
+    deg = round(math.degrees(_finite(s, what, v_rad)) % 360.0, d) % 360.0
     return f"{deg:.{d}f}"
 
 
 def _signed(s: Sentence, what: str, v_rad: float | None, pos: str = "E", neg: str = "W") -> tuple[str, str]:
     """A signed angle as ``(magnitude in degrees, E/W)``; the letter follows the rounded value."""
-    if v_rad is None:
+    deg = _deg(s, what, v_rad, -180.0, 180.0)
+    if deg == "":
         return "", ""
-    deg = _num(s, what, v_rad * _RAD_TO_DEG if isinstance(v_rad, int | float) else v_rad, DECIMALS["angle"], -180, 180)
     mag = deg.lstrip("-")
-    return mag, (neg if deg.startswith("-") and float(mag) != 0.0 else pos)
+    return mag, (neg if deg.startswith("-") else pos)
 
 
 def _dm(s: Sentence, what: str, v_deg: float, limit: float, width: int, hemi: str) -> list[str]:
@@ -109,7 +129,7 @@ def _rmc(s: Rmc) -> list[str]:
         _date(s.date),
         var,
         var_dir,
-        _flag(s, "mode", s.mode, "ADEFMNPRS") or "A",
+        _flag(s, "mode", s.mode, "ADEFMNPRS") or ("A" if s.valid else "N"),
     ] + ([_flag(s, "nav_status", s.nav_status, "SCUV")] if s.nav_status else [])
 
 
@@ -176,8 +196,7 @@ def _vhw(s: Vhw) -> list[str]:
 
 
 def _rudder(s: Rsa, what: str, v_rad: float | None) -> str:
-    v = None if v_rad is None else v_rad * _RAD_TO_DEG if isinstance(v_rad, int | float) else v_rad
-    return _num(s, what, v, DECIMALS["angle"], -RUDDER_LIMIT_DEG, RUDDER_LIMIT_DEG)
+    return _deg(s, what, v_rad, -RUDDER_LIMIT_DEG, RUDDER_LIMIT_DEG)
 
 
 def _rsa(s: Rsa) -> list[str]:
