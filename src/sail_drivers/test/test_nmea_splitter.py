@@ -56,6 +56,15 @@ def test_new_dollar_truncates_the_partial_sentence_and_resyncs() -> None:
     assert out[1] == HDT.strip()
 
 
+def test_lost_terminator_after_a_complete_checksum_is_tolerated() -> None:
+    sp = NmeaSplitter()
+    out = sp.feed((HDT.strip() + MWV.strip()).encode())  # CRLF lost between them; MWV still pending
+    assert out == [HDT.strip()]
+    assert sp.flush() == [MWV.strip()]  # e.g. the last line of a file without a newline
+    bad = HDT.strip()[:-2] + ("00" if HDT.strip()[-2:] != "00" else "11")
+    assert kinds(sp.feed(bad.encode() + MWV.encode())) == ["checksum", "ok"]
+
+
 def test_overlong_line_is_dropped_and_the_next_sentence_used() -> None:
     sp = NmeaSplitter()
     longline = b"$GPXXX," + b"1," * 200 + b"*00\r\n"

@@ -10,13 +10,15 @@ situation               error ``kind``     what happens next
 ======================= ================== ==============================================
 bytes outside sentences ``garbage``        one error per run of bytes; whitespace is not garbage
 ``$`` before the end    ``truncated``      the partial sentence is dropped, the new one starts
+                                           (one that already ends in ``*hh`` is checked and used)
 longer than ``max_len`` ``overlong``       dropped at once; bytes up to the next CR/LF or ``$`` skipped
 byte >= 0x80, control   ``bad_char``       (from :func:`~sail_drivers.nmea.framing.split_frame`)
 wrong / no ``*hh``      ``checksum``, ``missing_checksum``
 bad address             ``framing``
 ======================= ================== ==============================================
 
-A sentence ends at CR or LF (CRLF, LF alone and CR alone all work). Memory use is
+A sentence ends at CR or LF (CRLF, LF alone and CR alone all work), or, when its
+terminator was lost, at the next ``$`` or :meth:`NmeaSplitter.flush` if it ends in ``*hh``. Memory use is
 bounded by ``max_len`` whatever the input. The splitter never raises on input:
 errors are returned as :class:`~sail_drivers.errors.NmeaError` instances among
 the sentences, in stream order, and counted in :attr:`NmeaSplitter.counts`.
@@ -85,7 +87,8 @@ class NmeaSplitter:
         """End of stream (port closed, file ended): report a pending partial sentence or garbage run."""
         out: list[SplitItem] = []
         if self._in_sentence and self._buf:
-            self._error(out, FramingError(self._trunc_msg("stream ended"), line=self._text(), kind="truncated"))
+            self._end_unterminated(out, "stream ended")
+
         self._end_garbage(out)
         self._reset_sentence()
         return out
@@ -135,13 +138,19 @@ class NmeaSplitter:
             return
         # '$' or '!': a new sentence starts, whatever was before
         if self._in_sentence:
-            self._error(
-                out, FramingError(self._trunc_msg(f"{d.decode()!r} arrived"), line=self._text(), kind="truncated")
-            )
+            self._end_unterminated(out, f"{d.decode()!r} arrived")
         self._end_garbage(out)
         self._reset_sentence()
         self._in_sentence = True
         self._buf += d
+
+    def _end_unterminated(self, out: list[SplitItem], why: str) -> None:
+        """A sentence without CR/LF: complete if it ends in ``*hh`` (lost terminator, last line of a
+        file), else truncated."""
+        if len(self._buf) >= 4 and self._buf[-3] == 0x2A:  # '*'
+            self._complete(out)
+        else:
+            self._error(out, FramingError(self._trunc_msg(why), line=self._text(), kind="truncated"))
 
     def _complete(self, out: list[SplitItem]) -> None:
         text = self._text()
