@@ -168,3 +168,34 @@ def test_pilot_config_from_dict_names_bad_fields() -> None:
         PilotConfig.from_dict({"replan_on_waypoint": "yes"})
     with pytest.raises(PilotConfigError, match=r"layline parameters: LaylineParams\.stuck_speed_mps = 99"):
         PilotConfig.from_dict({"strategy_params": {"stuck_speed_mps": 99}})
+
+
+def test_apparent_wind_input_still_sails_but_not_better_than_true(toy) -> None:
+    marks = [Mark(0.0, 600.0, 25.0, "top")]
+    true = toy.sail(_cfg("layline"), marks, yaw_deg=20.0, polar=toy.polar())
+    app = toy.sail(_cfg("layline", wind={"source": "apparent"}), marks, yaw_deg=20.0, polar=toy.polar())
+    assert true.times("waypoint") and app.pilot.wind.estimate.source == "apparent"
+    # the apparent wind is further forward than the true: the pilot points lower and sails further
+    t_app = app.times("waypoint")[0] if app.times("waypoint") else math.inf
+    assert t_app > true.times("waypoint")[0]
+
+
+def test_new_marks_at_run_time(toy) -> None:
+    from sail_pilot.pilot import Pilot
+    from sail_pilot.waypoints import Origin
+
+    origin = Origin(43.0, 5.0)
+    boat = toy.Boat(origin, math.pi / 2, 5.0, yaw_rad=math.radians(30))
+    pilot = Pilot(_cfg("layline"), [Mark(0.0, 600.0, 25.0, "far")], origin, boat, boat, toy.polar())
+    for k in range(0, 601):
+        pilot.run_due(k * 0.1)
+        boat.step(0.1)
+    assert pilot.desired_yaw_enu_rad is not None
+    pilot.set_marks([Mark(300.0, 20.0, 25.0, "east")], now_s=60.0)
+    assert pilot.waypoints.active.name == "east"
+    # the new mark is a reach to the east: direct, straight at it
+    assert pilot.mode == "direct"
+    assert math.degrees(pilot.desired_yaw_enu_rad) == pytest.approx(
+        math.degrees(math.atan2(20.0 - boat.north_m, 300.0 - boat.east_m)), abs=1.0)
+    pilot.set_marks([], now_s=61.0)
+    assert pilot.done and pilot.mode == "done"
