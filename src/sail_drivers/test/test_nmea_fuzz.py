@@ -182,3 +182,19 @@ def test_parse_of_random_fields_in_a_valid_frame(stype: str, talker: str, values
         return
     assert stype == s.TYPE and _finite_everywhere(s)
     assert stype == parse(emit(s, max_len=400)).TYPE
+
+
+@settings(max_examples=600, deadline=None)
+@given(st.sampled_from(GOOD), st.data())
+def test_parse_of_good_lines_with_one_field_mutated(good: str, data: st.DataObject) -> None:
+    """Near-valid input reaches every decoder's accept and reject paths; accepted values are finite."""
+    f = body_fields(good)
+    i = data.draw(st.integers(1, len(f) - 1))
+    f[i] = data.draw(st.one_of(field_text.filter(lambda t: "," not in t), st.sampled_from(["", "0", "-0.0", "360"])))
+    try:
+        s = parse(framed(",".join(f)))
+    except NmeaError as err:
+        assert err.kind == "field", err
+        return
+    assert _finite_everywhere(s)
+    assert emit(parse(emit(s, max_len=400)), max_len=400) == emit(s, max_len=400)

@@ -34,6 +34,7 @@ from sail_drivers.nmea.sentences import (
     Xdr,
 )
 from sail_drivers.nmea.splitter import NmeaSplitter
+from sail_drivers.nmea.stream import NmeaStream, read_capture_lines
 
 __all__ = [
     "MAX_SENTENCE_LEN",
@@ -45,6 +46,7 @@ __all__ = [
     "Hdt",
     "Mwv",
     "NmeaSplitter",
+    "NmeaStream",
     "Rmc",
     "Rsa",
     "Sentence",
@@ -55,5 +57,6 @@ __all__ = [
     "emit",
     "nmea_checksum",
     "parse",
+    "read_capture_lines",
     "split_frame",
 ]
