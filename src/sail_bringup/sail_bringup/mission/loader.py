@@ -16,7 +16,7 @@ Format (YAML; every key is documented in ``config/missions/default.yaml``)::
         - {name: WP2, lat_deg: 43.001, lon_deg: 5.0, radius_m: 30}
     pilot: {strategy: layline, strategy_params: {...}, periods: {compass_s: 0.5, ...}, ...}
     duration_s: 1823
-    dt_s: 0.1                     # physics step (optional, default 0.1 s)
+    dt_s: 0.05                    # physics step, s (optional: the simulator's default)
     success: {rule: all_waypoints, max_time_s: 1823}   # or just: all_waypoints
     seed: 1
 
@@ -43,8 +43,8 @@ from sail_msgs_py.geo import MODELS, enu_to_latlon, latlon_to_enu
 from sail_msgs_py.paths import ConfigNotFoundError, resolve_config
 
 MAX_DURATION_S = 30 * 86400.0
-DEFAULT_DT_S = 0.1
-"""Physics step, s (paper 2 samples its model every 0.1 s)."""
+DEFAULT_DT_S = None
+"""Physics step when the mission gives none: the simulator's own default."""
 MAX_RANGE_M = 5.0e6
 
 
@@ -249,23 +249,16 @@ def _check_environment(source: str, env: Mapping[str, Any], seed: int) -> None:
 
 
 def known_strategies() -> tuple[str, ...]:
-    """Names of the pilot's guidance strategies (empty when the pilot core has no registry yet)."""
-    try:
-        from sail_pilot import guidance
-    except ImportError:
-        return ()
-    for attr in ("strategy_names", "known_strategies", "names"):
-        fn = getattr(guidance, attr, None)
-        if callable(fn):
-            return tuple(fn())
-    reg = getattr(guidance, "STRATEGIES", None) or getattr(guidance, "REGISTRY", None)
-    return tuple(sorted(reg)) if reg else ()
+    """Names of the pilot's registered guidance strategies."""
+    from sail_pilot.guidance import available_strategies
+
+    return available_strategies()
 
 
 def _check_pilot(source: str, pilot: Mapping[str, Any]) -> None:
     strategy = pilot.get("strategy", "layline")
     known = known_strategies()
-    if known and strategy not in known:
+    if strategy not in known:
         raise MissionError(f"{source}: pilot.strategy: {strategy!r} is unknown; known strategies: {', '.join(known)}")
     try:
         from sail_pilot.config import PilotConfig

@@ -104,8 +104,8 @@ class Mission:
     sensors: Any
     """A :class:`sail_sim.sensors.SensorSuiteConfig`."""
     seed: int = 0
-    dt_s: float = 0.1
-    """Physics step, s."""
+    dt_s: float | None = None
+    """Physics step, s (None: the simulator's default)."""
     geo_model: str = "wgs84"
     description: str = ""
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False)

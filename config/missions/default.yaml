@@ -1,0 +1,32 @@
+# Paper 2's windward-leeward course (Akiyama et al. 2023, section 4): the First Class 8 beats to an
+# upwind mark, then runs to a downwind mark, each validated by 5 consecutive GPS fixes inside 25 m.
+# Mean wind from 150 deg (SSE) with gusts, a cross current and 0.3 m / 3.5 s Airy waves; the run
+# stops at 1823 s. The marks are placed so that the course takes about 1700-1800 s with the pilots.
+name: default
+description: windward-leeward course of paper 2 (First Class 8, wind from 150 deg, 25 m marks, 1823 s)
+boat: first_class_8
+origin: {lat_deg: 48.3600, lon_deg: -4.5500}      # Rade de Brest (the paper's team is in Brest)
+start: {east_m: 0.0, north_m: 0.0, heading_deg: 90.0, speed_mps: 1.0}
+environment:
+  wind:
+    from_deg: 150.0
+    speed_mps: 5.0
+    gusts: {speed_sigma_mps: 0.6, speed_tau_s: 30.0, dir_sigma_deg: 6.0, dir_tau_s: 120.0}
+  current: {to_deg: 80.0, speed_mps: 0.2}
+  waves: {height_m: 0.3, period_s: 3.5, from_deg: 150.0}
+sensors:
+  gps: {rate_hz: 1.0, position_sigma_m: 2.5, position_tau_s: 60.0, velocity_sigma_mps: 0.05, latency_s: 0.0}
+  wind_vane: {rate_hz: 1.0, angle_sigma_deg: 3.0, speed_sigma_mps: 0.2}
+  imu: {rate_hz: 10.0, heading_sigma_deg: 1.0}
+  water_speed: {rate_hz: 1.0, stall_speed_mps: 0.25}
+waypoints:
+  radius_m: 25.0
+  points:
+    - {name: WP1, east_m: 600.0, north_m: -1040.0}     # upwind: 1200 m towards 150 deg
+    - {name: WP2, east_m: -150.0, north_m: 260.0}      # downwind: back past the start
+pilot:
+  strategy: layline
+  periods: {compass_s: 0.5, rudder_s: 1.0, gps_s: 10.0, wind_s: 5.0, course_s: 60.0, log_s: 5.0}
+duration_s: 1823.0
+success: {rule: all_waypoints}
+seed: 1

@@ -1,0 +1,24 @@
+# Paper 1's downwind scenario (Alves et al., section 7; SEED_NOTES section 3) on the 1.8 m robot:
+# Vw = 1 m/s from 180 deg (south), desired trajectory psi_traj = 0 deg (due north, dead downwind).
+# A mark 150 m down the trajectory ends the run (the pilot jibes downwind).
+name: paper1_downwind
+description: paper 1 downwind scenario (1.8 m robot, 1 m/s wind from south, trajectory north)
+boat: robot_1m8
+origin: {lat_deg: 38.6900, lon_deg: -9.3000}
+start: {east_m: 0.0, north_m: 0.0, heading_deg: 0.0, speed_mps: 0.0}
+environment:
+  wind: {from_deg: 180.0, speed_mps: 1.0}
+sensors:
+  gps: {rate_hz: 1.0, position_sigma_m: 0.5, position_tau_s: 30.0, velocity_sigma_mps: 0.02}
+  wind_vane: {rate_hz: 2.0, angle_sigma_deg: 2.0, speed_sigma_mps: 0.05}
+  imu: {rate_hz: 10.0, heading_sigma_deg: 1.0}
+waypoints:
+  radius_m: 5.0
+  points:
+    - {name: DOWN, east_m: 0.0, north_m: 150.0}
+pilot:
+  strategy: alves
+  periods: {compass_s: 0.5, rudder_s: 0.5, gps_s: 1.0, wind_s: 1.0, course_s: 10.0, log_s: 5.0}
+duration_s: 1200.0
+success: {rule: all_waypoints}
+seed: 1
