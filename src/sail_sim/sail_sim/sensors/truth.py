@@ -20,7 +20,6 @@ No rclpy import.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -88,23 +87,36 @@ class TruthSample:
         )
 
 
-def _get(out: Any, names: tuple[str, ...], i: int, default: float | None = None) -> float:
-    """The first of ``names`` found in ``out`` (a mapping or an object with attributes), element i."""
-    for name in names:
-        if isinstance(out, Mapping):
-            if name in out:
-                val = out[name]
-                break
-        elif hasattr(out, name):
-            val = getattr(out, name)
-            break
-    else:
-        if default is not None:
-            return default
-        raise SensorError(f"simulator outputs have none of the fields {', '.join(names)}")
+def truth_from_sim_outputs(out: Any, i: int = 0, t_s: float | None = None) -> TruthSample:
+    """Boat ``i`` of a :class:`sail_sim.simulator.SimOutputs` (the physics' ``Simulator.outputs()``).
+
+    ``t_s`` replaces the outputs' clock (a host that counts steps exactly, k * dt, avoids the drift
+    of a summed float clock over a long run).
+
+    The 4-DOF model has no pitch; its heel is the REP-103 roll, its ``accel_body_mps2`` the
+    kinematic acceleration over ground in level body axes (no gravity), as this module expects.
+    """
     try:
-        return float(val[i])
-    except TypeError:
-        return float(val)
-    except IndexError as exc:
-        raise SensorError(f"simulator output {names[0]!r} has no boat {i}") from exc
+        acc = out.accel_body_mps2[i]
+        wind = out.true_wind_enu_mps[i]
+        cur = out.current_enu_mps[i]
+        return TruthSample(
+            t_s=float(out.t_s if t_s is None else t_s),
+            east_m=float(out.east_m[i]),
+            north_m=float(out.north_m[i]),
+            yaw_enu_rad=float(out.yaw_enu_rad[i]),
+            u_water_mps=float(out.u_water_mps[i]),
+            v_water_mps=float(out.v_water_mps[i]),
+            u_ground_mps=float(out.u_ground_mps[i]),
+            v_ground_mps=float(out.v_ground_mps[i]),
+            yaw_rate_radps=float(out.r_radps[i]),
+            roll_rad=float(out.heel_rad[i]),
+            roll_rate_radps=float(out.p_radps[i]),
+            accel_flu_mps2=(float(acc[0]), float(acc[1]), 0.0),
+            true_wind_enu_mps=(float(wind[0]), float(wind[1])),
+            current_enu_mps=(float(cur[0]), float(cur[1])),
+        )
+    except AttributeError as exc:
+        raise SensorError(f"truth_from_sim_outputs: {type(out).__name__} is not a SimOutputs ({exc})") from None
+    except IndexError:
+        raise SensorError(f"truth_from_sim_outputs: the simulator outputs have no boat {i}") from None

@@ -1,0 +1,70 @@
+"""The pilot's sensor and actuator ports for the in-process engine.
+
+:class:`ReadingsPort` holds the newest reading of each sensor that the pilot has not read yet:
+a ``read_*`` call returns it once, then None until the emulator produces a new one. So a GPS
+dropout is seen by the pilot as no fix (not a stale fix counted again by the waypoint rule),
+exactly as from a real serial receiver. :class:`CommandLatch` keeps the last rudder and sheet
+commands for the physics. No rclpy import.
+"""
+
+from __future__ import annotations
+
+from sail_msgs_py.readings import GpsReading, ImuReading, WaterSpeedReading, WindReading
+
+
+class ReadingsPort:
+    """Implements :class:`sail_pilot.pilot.SensorPort` over the emulators' outputs."""
+
+    __slots__ = ("gps", "imu", "water_speed", "wind")
+
+    def __init__(self) -> None:
+        self.gps: GpsReading | None = None
+        self.wind: WindReading | None = None
+        self.imu: ImuReading | None = None
+        self.water_speed: WaterSpeedReading | None = None
+
+    def push(self, gps: GpsReading | None, wind: WindReading | None, imu: ImuReading | None,
+             water_speed: WaterSpeedReading | None) -> None:
+        """Store what the emulators just produced (None leaves the previous unread reading)."""
+        if gps is not None:
+            self.gps = gps
+        if wind is not None:
+            self.wind = wind
+        if imu is not None:
+            self.imu = imu
+        if water_speed is not None:
+            self.water_speed = water_speed
+
+    def read_gps(self) -> GpsReading | None:
+        r, self.gps = self.gps, None
+        return r
+
+    def read_wind(self) -> WindReading | None:
+        r, self.wind = self.wind, None
+        return r
+
+    def read_compass(self) -> ImuReading | None:
+        r, self.imu = self.imu, None
+        return r
+
+    def read_water_speed(self) -> WaterSpeedReading | None:
+        r, self.water_speed = self.water_speed, None
+        return r
+
+
+class CommandLatch:
+    """Implements :class:`sail_pilot.pilot.ActuatorPort`: the last commands, rad."""
+
+    __slots__ = ("rudder_rad", "sheet_rad")
+
+    def __init__(self, rudder_rad: float = 0.0, sheet_rad: float = 0.0) -> None:
+        self.rudder_rad = rudder_rad
+        self.sheet_rad = sheet_rad
+
+    def set_rudder(self, rudder_rad: float) -> None:
+        """Rudder angle, rad, positive turns to port."""
+        self.rudder_rad = float(rudder_rad)
+
+    def set_sheet(self, sheet_rad: float) -> None:
+        """Sheet limit, rad, in [0, pi/2]."""
+        self.sheet_rad = float(sheet_rad)

@@ -1,0 +1,81 @@
+"""The in-process engine on short runs: files, row counts, determinism, flat streaming, CLI exit codes."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from sail_bringup.cli.main import main
+from sail_bringup.engine import RunOptions, get_engine
+from sail_bringup.engine.outputs import TRAJECTORY_COLUMNS
+from sail_bringup.mission import MissionError, load_mission
+
+SHORT = ["duration_s=120"]
+
+
+def _run(tmp: Path, name: str, overrides=SHORT, **kw):
+    mission = load_mission("default", overrides, **kw)
+    return get_engine("inprocess")(mission, tmp / name, RunOptions(progress=False, plots=False))
+
+
+def test_short_run_writes_every_file_with_the_expected_rows(tmp_path: Path) -> None:
+    res = _run(tmp_path, "a")
+    out = tmp_path / "a"
+    for f in ("trajectory.csv", "events.csv", "summary.json", "mission.yaml"):
+        assert (out / f).is_file(), f
+    rows = list(csv.DictReader((out / "trajectory.csv").open()))
+    assert list(rows[0]) == [c for c, _ in TRAJECTORY_COLUMNS]
+    assert len(rows) == 121  # t = 0..120 s at 1 s
+    assert float(rows[-1]["t_s"]) == pytest.approx(120.0)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["sim_time_s"] == pytest.approx(120.0) and summary["trajectory_rows"] == 121
+    assert summary["pilot"] == "layline" and summary["seed"] == 1
+    assert res.sim_time_s == pytest.approx(120.0)
+    # the boat moved: distance over ground matches the trajectory
+    assert summary["distance_m"] > 50.0
+    # the pilot ran: a course was chosen and the rudder moved
+    assert any(r["desired_yaw_enu_rad"] != "nan" for r in rows)
+    assert len({r["rudder_rad"] for r in rows}) > 5
+
+
+def test_same_seed_same_bytes_other_seed_other_track(tmp_path: Path) -> None:
+    _run(tmp_path, "a")
+    _run(tmp_path, "b")
+    _run(tmp_path, "c", seed=2)
+    a, b, c = ((tmp_path / x / "summary.json").read_bytes() for x in "abc")
+    assert a == b
+    assert (tmp_path / "a" / "trajectory.csv").read_bytes() == (tmp_path / "b" / "trajectory.csv").read_bytes()
+    assert (tmp_path / "a" / "trajectory.csv").read_bytes() != (tmp_path / "c" / "trajectory.csv").read_bytes()
+    assert a != c
+
+
+def test_trajectory_period_option(tmp_path: Path) -> None:
+    mission = load_mission("default", SHORT)
+    get_engine("inprocess")(mission, tmp_path / "p", RunOptions(progress=False, plots=False, trajectory_period_s=5.0))
+    assert sum(1 for _ in (tmp_path / "p" / "trajectory.csv").open()) == 1 + 25
+
+
+def test_bad_input_fails_before_any_output(tmp_path: Path) -> None:
+    with pytest.raises(MissionError, match=r"pilot\.strategy: 'magic' is unknown; known strategies: alves, layline"):
+        load_mission("default", pilot="magic")
+    bad = load_mission("default", ["environment.wind.speed_mps=-3"], check_external=False)
+    with pytest.raises(MissionError, match=r"default\.yaml: environment: wind\.speed_mps"):
+        get_engine("inprocess")(bad, tmp_path / "x", RunOptions(progress=False))
+    assert not (tmp_path / "x").exists()
+
+
+def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "cli"
+    argv = ["run", "default", "--engine", "inprocess", "--out", str(out), "--no-progress", "--no-plots"]
+    assert main([*argv, "--set", "duration_s=60"]) == 0
+    assert "default [layline, seed 1]" in capsys.readouterr().out
+    assert (out / "summary.json").is_file()
+    # a 60 s run cannot reach the marks: --require-success makes that a failure
+    assert main([*argv, "--set", "duration_s=60", "--require-success"]) == 1
+    assert main([*argv, "--set", "duration_z=60"]) == 2
+    assert "unknown key 'duration_z'" in capsys.readouterr().err
+    assert main([*argv, "--pilot", "nope"]) == 2
+    assert "known strategies: alves, layline, sealeon" in capsys.readouterr().err
