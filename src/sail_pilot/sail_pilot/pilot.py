@@ -24,7 +24,8 @@ Because a mark needs N consecutive fixes inside its circle (50 s at the default
 GPS period, more than a boat takes to cross a 25 m circle), the pilot holds
 inside it (``hold_inside_mark``, mode ``holding``): once the dead-reckoned
 position is within ``hold_radius_fraction`` of the radius, it luffs head to
-wind with the sheet eased until the mark is validated or the boat drifts out.
+wind with the sheet eased until the mark is validated, or until a fix falls
+outside the circle.
 Between fixes the position is dead-reckoned with the GPS velocity. Events
 (waypoints, tacks and jibes, mode changes, watchdog overruns, mission done)
 are collected for :meth:`Pilot.drain_events`.
@@ -280,8 +281,13 @@ class Pilot:
     def _holding(self, now_s: float) -> bool:
         """Whether to hold inside the active mark now (and switch the mode label in and out of ``holding``)."""
         mark, pos = self.waypoints.active, self.position_enu_m(now_s)
-        inside = self.config.hold_inside_mark and mark is not None and pos is not None and \
-            mark.distance_m(*pos) <= self.config.hold_radius_fraction * mark.radius_m
+        if not self.config.hold_inside_mark or mark is None or pos is None:
+            inside = False
+        else:
+            # enter on the dead-reckoned position; stay while the last fix was inside (a stopped boat must not
+            # be dead-reckoned out of the circle with the speed it had when it arrived)
+            inside = mark.distance_m(*pos) <= self.config.hold_radius_fraction * mark.radius_m or \
+                (self.mode == "holding" and self.waypoints.inside_count > 0)
         if inside:
             self._set_mode(now_s, "holding", f"inside {mark.name or 'the mark'}")
         elif self.mode == "holding":

@@ -199,3 +199,17 @@ def test_new_marks_at_run_time(toy) -> None:
         math.degrees(math.atan2(20.0 - boat.north_m, 300.0 - boat.east_m)), abs=1.0)
     pilot.set_marks([], now_s=61.0)
     assert pilot.done and pilot.mode == "done"
+
+
+def test_holding_inside_the_mark_collects_the_fixes(toy) -> None:
+    marks = [Mark(0.0, 600.0, 25.0, "top")]
+    held = toy.sail(_cfg("layline"), marks, yaw_deg=20.0, polar=toy.polar())
+    modes = [(e.stamp_s, e.new_mode) for e in held.events if e.kind == "mode"]
+    t_wp = held.times("waypoint")[0]
+    t_hold = max(t for t, m in modes if m == "holding")
+    assert 30.0 <= t_wp - t_hold <= 60.0  # five fixes 10 s apart, the first may come before the hold
+    inside = [r for r in held.logs if r.mode == "holding"]
+    assert inside and all(r.sheet_source == "holding" for r in inside)
+    free = toy.sail(_cfg("layline", hold_inside_mark=False), marks, yaw_deg=20.0, polar=toy.polar())
+    t_free = free.times("waypoint")[0] if free.times("waypoint") else math.inf
+    assert t_free > t_wp + 60.0  # sailing through a 25 m circle at 1.3 m/s does not give 5 fixes in a row
