@@ -28,7 +28,7 @@ import struct
 from dataclasses import dataclass
 from enum import IntEnum
 
-from sail_drivers.errors import ResponseError, UnsupportedCommandError
+from sail_drivers.errors import Hmc6343Error, ResponseError, UnsupportedCommandError
 from sail_msgs_py.frames import wrap_2pi, yaw_enu_to_yaw_ned, yaw_ned_to_yaw_enu
 from sail_msgs_py.readings import ImuReading
 
@@ -241,10 +241,14 @@ class Hmc6343Responder:
         self._pending: Hmc6343Command | None = None
         self._args = bytearray()
 
-    def feed(self, data: bytes | bytearray) -> tuple[bytes, list[UnsupportedCommandError]]:
-        """Process command bytes; return the bytes to send back and the errors for rejected commands."""
+    def feed(self, data: bytes | bytearray) -> tuple[bytes, list[Hmc6343Error]]:
+        """Process command bytes; return the bytes to send back and the errors for commands not answered.
+
+        Never raises: an unknown or unemulated command gives an :class:`UnsupportedCommandError`,
+        an attitude that cannot be encoded a :class:`ResponseError`, and no reply bytes.
+        """
         out = bytearray()
-        errors: list[UnsupportedCommandError] = []
+        errors: list[Hmc6343Error] = []
         for b in bytes(data):
             if self._pending is not None:
                 self._args.append(b)
@@ -266,21 +270,27 @@ class Hmc6343Responder:
             elif not spec.answered:
                 errors.append(self._reject(cmd))
             else:
-                out += self.answer(cmd)
+                try:
+                    out += self.answer(cmd)
+                except ResponseError as err:
+                    self.rejected += 1
+                    errors.append(err)
         return bytes(out), errors
 
     def answer(self, cmd: Hmc6343Command) -> bytes:
-        """The reply to one answered command (b'' for mode commands, which update the op mode)."""
-        if cmd == C.POST_HEADING:
-            reply = encode_heading(self.attitude)
-        elif cmd == C.POST_TILT:
-            a = self.attitude
-            reply = encode_tilt(Hmc6343Tilt(a.pitch_rad, a.roll_rad, self.temperature_c))
-        elif cmd == C.POST_OP_MODE1:
-            reply = bytes([self.opmode1])
-        else:
+        """The reply to one command: 6 bytes for the posts, 1 for the op mode, b'' for mode commands.
+
+        Raises :class:`UnsupportedCommandError` for a command this emulation does not answer,
+        and :class:`ResponseError` when the current attitude cannot be encoded (NaN, tilt > 90 deg).
+        """
+        if not COMMANDS[cmd].answered:
+            raise self._reject(cmd)
+        post = _POSTS.get(cmd)
+        if post is None:
             self._apply_mode(cmd)
             reply = b""
+        else:
+            reply = post(self)
         self.answered += 1
         return reply
 
@@ -310,3 +320,19 @@ class Hmc6343Responder:
             f"answered: {answered} and the mode commands",
             command=int(cmd),
         )
+
+
+def _post_heading(r: Hmc6343Responder) -> bytes:
+    return encode_heading(r.attitude)
+
+
+def _post_tilt(r: Hmc6343Responder) -> bytes:
+    return encode_tilt(Hmc6343Tilt(r.attitude.pitch_rad, r.attitude.roll_rad, r.temperature_c))
+
+
+def _post_opmode(r: Hmc6343Responder) -> bytes:
+    return bytes([r.opmode1])
+
+
+_POSTS = {C.POST_HEADING: _post_heading, C.POST_TILT: _post_tilt, C.POST_OP_MODE1: _post_opmode}
+"""Answered commands that send data back, and how."""

@@ -171,3 +171,14 @@ def test_compass_exchange_over_a_real_pty() -> None:
     finally:
         os.close(master)
         os.close(slave)
+
+
+def test_responder_never_raises_on_an_attitude_it_cannot_encode() -> None:
+    resp = Hmc6343Responder(Hmc6343Attitude(float("nan"), 0.0, 0.0))
+    out, errors = resp.feed(b"\x50")
+    assert out == b"" and len(errors) == 1 and isinstance(errors[0], ResponseError)
+    resp.attitude = Hmc6343Attitude(D(45.0), 0.0, 0.0)
+    out, errors = resp.feed(b"\x50")
+    assert errors == [] and math.degrees(decode_heading(out).heading_rad) == pytest.approx(45.0)
+    with pytest.raises(UnsupportedCommandError, match="POST_MAG"):
+        resp.answer(Hmc6343Command.POST_MAG)
