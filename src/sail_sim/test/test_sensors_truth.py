@@ -1,0 +1,49 @@
+"""TruthSample: world-frame construction and the mapping from the simulator's outputs."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from sail_sim.sensors import SensorError, TruthSample
+from sail_sim.sensors.truth import truth_from_sim_outputs
+
+
+def test_from_world_splits_water_and_ground_velocity() -> None:
+    # bow north, 2 m/s through the water to the north, current 0.5 m/s to the east
+    t = TruthSample.from_world(1.0, 5.0, 6.0, math.pi / 2, (0.0, 2.0), current_enu_mps=(0.5, 0.0),
+                               true_wind_enu_mps=(0.0, -4.0), yaw_rate_radps=0.1)
+    assert (t.u_water_mps, t.v_water_mps) == pytest.approx((2.0, 0.0))
+    assert (t.u_ground_mps, t.v_ground_mps) == pytest.approx((2.0, -0.5))  # the current sets to starboard
+    assert t.vel_ground_enu_mps == pytest.approx((0.5, 2.0))
+    assert t.sog_mps == pytest.approx(math.hypot(0.5, 2.0)) and t.yaw_rate_radps == 0.1
+
+
+def _outputs(n: int = 2) -> SimpleNamespace:
+    a = np.arange(n, dtype=float)
+    return SimpleNamespace(
+        t_s=12.5, east_m=10 + a, north_m=20 + a, yaw_enu_rad=0.3 + a, u_water_mps=2 + a, v_water_mps=0.1 + a,
+        u_ground_mps=2.2 + a, v_ground_mps=0.05 + a, r_radps=0.01 + a, heel_rad=0.2 + a, p_radps=0.02 + a,
+        accel_body_mps2=np.stack([0.3 + a, -0.1 + a], axis=1), true_wind_enu_mps=np.stack([1 + a, -5 + a], axis=1),
+        current_enu_mps=np.stack([0.2 + a, 0.1 + a], axis=1),
+    )
+
+
+def test_truth_from_sim_outputs_maps_every_field_of_boat_i() -> None:
+    t = truth_from_sim_outputs(_outputs(), 1)
+    assert (t.t_s, t.east_m, t.north_m, t.yaw_enu_rad) == (12.5, 11.0, 21.0, 1.3)
+    assert (t.u_water_mps, t.v_water_mps, t.u_ground_mps, t.v_ground_mps) == pytest.approx((3.0, 1.1, 3.2, 1.05))
+    assert (t.yaw_rate_radps, t.roll_rad, t.roll_rate_radps, t.pitch_rad) == pytest.approx((1.01, 1.2, 1.02, 0.0))
+    assert t.accel_flu_mps2 == pytest.approx((1.3, 0.9, 0.0))
+    assert t.true_wind_enu_mps == (2.0, -4.0) and t.current_enu_mps == pytest.approx((1.2, 1.1))
+    assert truth_from_sim_outputs(_outputs(), 0, t_s=99.0).t_s == 99.0
+
+
+def test_truth_from_bad_outputs() -> None:
+    with pytest.raises(SensorError, match=r"no boat 5"):
+        truth_from_sim_outputs(_outputs(2), 5)
+    with pytest.raises(SensorError, match=r"is not a SimOutputs"):
+        truth_from_sim_outputs(SimpleNamespace(t_s=0.0), 0)
