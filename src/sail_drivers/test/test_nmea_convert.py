@@ -36,6 +36,9 @@ def test_gps_reading_from_a_real_rmc_and_gga() -> None:
     assert ve < 0 and vn < 0
     assert r.horizontal_sigma_m == pytest.approx(0.60 * 4.0)
     assert cv.gps_reading_from_rmc(rmc, 0.0).horizontal_sigma_m == 2.5
+    assert cv.sigma_from_gga(Gga(None, 1.0, 2.0, quality=4, hdop=0.8)) == pytest.approx(0.016)  # RTK fixed
+    assert cv.sigma_from_gga(Gga(None, 1.0, 2.0, quality=1, hdop=0.0)) is None
+    assert cv.sigma_from_gga(Gga(None, 1.0, 2.0, quality=0, hdop=1.0)) is None
 
 
 def test_invalid_fixes() -> None:

@@ -43,9 +43,10 @@ PITCH_NAMES = ("TRIM", "PTCH", "PITCH")
 
 
 def sigma_from_gga(gga: Gga) -> float | None:
-    """1-sigma horizontal position error (m) from HDOP and fix quality, or None when unknown."""
+    """1-sigma horizontal position error (m) from HDOP and fix quality, or None when unknown
+    (no HDOP, an HDOP of 0, or a quality without a UERE such as 0 = no fix)."""
     uere = UERE_BY_QUALITY_M.get(gga.quality)
-    if gga.hdop is None or uere is None:
+    if gga.hdop is None or gga.hdop <= 0.0 or uere is None:
         return None
     return gga.hdop * uere
 
