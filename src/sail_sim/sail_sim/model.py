@@ -1,0 +1,308 @@
+"""The 4-DOF sailboat model (surge, sway, yaw, roll): forces, moments and state derivatives.
+
+Frames: world ``map`` ENU; body FLU (x forward, y left, z up) about the centre of
+mass, in the horizontal (yaw-only) body axes; heel ``phi`` is roll about x
+(positive = starboard side down). SI units, radians.
+
+State vector per boat (:data:`STATE_NAMES`)::
+
+    [east_m, north_m, yaw_enu_rad, u_water_mps, v_water_mps, r_radps, heel_rad, p_radps]
+
+``u_water, v_water`` are the body velocity relative to the (current-carried)
+water. Kinematics (SEED_NOTES section 1): ``eta_dot = R(yaw) nu_r + v_current``.
+Dynamics, with ``M = M_RB + M_A`` diagonal (``m11 = m - X_udot`` ...) and the
+rigid-body plus added-mass Coriolis terms written in the relative velocity
+(exact for an irrotational, slowly varying current; Fossen 2011, property 8.1)::
+
+    m11 u_dot = X + m22 v r
+    m22 v_dot = Y - m11 u r
+    m33 r_dot = N - (m22 - m11) u v          (Munk moment)
+    m44 p_dot = K                            (K includes the righting moment)
+
+``tau = (X, Y, N, K)`` sums: the sail (finite wing in the apparent wind at its
+centre of effort, with the yaw- and roll-rate terms, heeled), the keel and the
+rudder (finite wings in the local water flow, heeled, including wave orbital
+velocity), the hull (ITTC-57 friction + residuary resistance, cross-flow drag by
+strips, linear low-speed damping), the hydrostatic righting moment and roll
+damping, and the first-order Froude-Krylov wave force and yaw moment.
+Everything here is numba-compiled and loops over the batch; N = 1 uses the same
+code. :func:`derivatives` and :func:`body_forces` are the pure-function entry
+points for the VPP.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from sail_sim.heel import righting_moment_nm
+from sail_sim.hull import GAUSS_W, GAUSS_X, crossflow_strip, resistance_n
+from sail_sim.sail import boom_angle_rad
+from sail_sim.wing import wing_force_cs
+
+STATE_NAMES = ("east_m", "north_m", "yaw_enu_rad", "u_water_mps", "v_water_mps", "r_radps", "heel_rad", "p_radps")
+NX = len(STATE_NAMES)
+IE, IN, IYAW, IU, IV, IR, IPHI, IP = range(NX)
+
+# --- parameter vector layout (built by sail_sim.params.model_params) ---
+P_M, P_M11, P_M22, P_M33, P_M44, P_RHOW, P_RHOA = range(7)
+P_LWL, P_WET, P_FF, P_VOL, P_CRMAX, P_FNH, P_CREXP, P_CCF, P_TC = range(7, 16)
+P_DU, P_DV, P_DR, P_DP, P_GM, P_HEEL = range(16, 22)
+P_KEEL, P_RUDDER, P_SAIL = 22, 31, 40
+F_AREA, F_X, F_ARM, F_SLOPE, F_ARE, F_CD0, F_STALL, F_WIDTH, F_CDMAX = range(9)
+P_RMAX, P_RRATE, P_SMAX, P_AMAX, P_ZH, P_FNHN = range(49, 55)
+NP = 55
+
+# --- force breakdown layout (out rows of forces_one) ---
+FORCE_NAMES = (
+    "X", "Y", "N", "K",
+    "sail_X", "sail_Y", "sail_N", "sail_K",
+    "keel_X", "keel_Y", "keel_N", "keel_K",
+    "rudder_X", "rudder_Y", "rudder_N", "rudder_K",
+    "hull_X", "hull_Y", "hull_N", "hull_K",
+    "wave_X", "wave_Y", "wave_N",
+    "awa_rad", "aws_mps", "sail_rad", "sail_alpha_rad", "keel_alpha_rad", "rudder_alpha_rad",
+)
+NF = len(FORCE_NAMES)
+O_SAIL, O_KEEL, O_RUDDER, O_HULL, O_WAVE = 4, 8, 12, 16, 20
+O_AWA, O_AWS, O_BOOM, O_SALPHA, O_KALPHA, O_RALPHA = 23, 24, 25, 26, 27, 28
+
+
+@njit(cache=True)
+def wave_depth_factors(wave: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """Orbital-velocity depth factors ``f(z)`` at the keel CE, the rudder CE and the hull strips (upright depths)."""
+    out = np.ones(3)
+    if wave[0] == 0.0:
+        return out
+    k = wave[2]
+    h = wave[6]
+    for i, z in enumerate((-P[P_KEEL + F_ARM], -P[P_RUDDER + F_ARM], P[P_ZH])):
+        zz = min(z, 0.0)
+        out[i] = math.cosh(k * (zz + h)) / math.sinh(k * h) if h > 0.0 else math.exp(k * zz)
+    return out
+
+
+@njit(cache=True, inline="always")
+def _foil(P: np.ndarray, o: int, flow_x: float, flow_n: float, cos_te: float, sin_te: float, rho: float,
+          c: float, s: float, z_arm: float) -> tuple[float, float, float, float, float]:
+    """One wing's ``(X, Y, N, K, alpha)`` in body axes about the CM.
+
+    ``c, s``: cosine and sine of the heel; ``z_arm``: span position of the CE along
+    the mast-up axis (positive for the sail, negative for fins). The CE sits at
+    ``(x, -z_arm sin(phi), z_arm cos(phi))``, so ``N = x Y - y X`` and ``K = -z_arm F_n``.
+    """
+    fx, fn, alpha = wing_force_cs(flow_x, flow_n, cos_te, sin_te, rho, P[o + F_AREA], P[o + F_SLOPE],
+                                  P[o + F_ARE], P[o + F_CD0], P[o + F_STALL], P[o + F_WIDTH], P[o + F_CDMAX])
+    y = fn * c
+    return fx, y, P[o + F_X] * y + z_arm * s * fx, -z_arm * fn, alpha
+
+
+@njit(cache=True, inline="always")
+def _fin(P: np.ndarray, o: int, cos_te: float, sin_te: float, c: float, s: float, u: float, v: float, r: float,
+         p: float, ph0: float, kx: float, vamp: float, dbx: float, dby: float
+         ) -> tuple[float, float, float, float, float]:
+    """Keel or rudder in the local water flow: current removed, wave orbital velocity added.
+
+    ``ph0`` is the wave phase at the CM, ``kx`` its gradient along body x (rad/m),
+    ``vamp`` the orbital velocity amplitude at the fin's depth, ``(dbx, dby)`` the
+    wave direction in body axes.
+    """
+    xf = P[o + F_X]
+    zf = -P[o + F_ARM]
+    obx = 0.0
+    oby = 0.0
+    if vamp != 0.0:
+        vel = vamp * math.cos(ph0 + kx * xf)
+        obx = vel * dbx
+        oby = vel * dby
+    fx_rel = -(u + r * zf * s - obx)
+    fn_rel = -(c * (v + r * xf - oby) - p * zf)
+    return _foil(P, o, fx_rel, fn_rel, cos_te, sin_te, P[P_RHOW], c, s, zf)
+
+
+@njit(cache=True, inline="always")
+def _hull(P: np.ndarray, u: float, v: float, r: float, heel: float, p: float, c0: float, s0: float, kx: float,
+          vamp: float, dbx: float, dby: float, wave_omega: float
+          ) -> tuple[float, float, float, float, float, float, float]:
+    """Hull ``(X, Y, N, K)`` and Froude-Krylov wave ``(X_w, Y_w, N_w)``, body axes.
+
+    Resistance on the surge velocity relative to the mean orbital velocity; cross-flow
+    drag on 4 Gauss strips, each with its own orbital velocity; linear low-speed
+    damping; righting moment and roll damping; FK force ``rho A(x) du/dt`` per strip.
+    ``c0, s0``: cosine and sine of the wave phase at the CM.
+    """
+    rho = P[P_RHOW]
+    half = 0.5 * P[P_LWL]
+    hy = 0.0
+    hn = 0.0
+    wxf = 0.0
+    wyf = 0.0
+    wnf = 0.0
+    obx_mean = 0.0
+    waves = vamp != 0.0
+    ca = 1.0
+    sa = 0.0
+    cb = 1.0
+    sb = 0.0
+    if waves:
+        # cos/sin of kx x_i: the Gauss stations come in +-x pairs (x_3 = -x_0, x_2 = -x_1)
+        ca = math.cos(kx * half * GAUSS_X[0])
+        sa = math.sin(kx * half * GAUSS_X[0])
+        cb = math.cos(kx * half * GAUSS_X[1])
+        sb = math.sin(kx * half * GAUSS_X[1])
+    aamp = vamp * wave_omega
+    for i in range(4):
+        xi = half * GAUSS_X[i]
+        wi = half * GAUSS_W[i]
+        oby = 0.0
+        if waves:
+            if i == 0:
+                cd, sd = ca, sa
+            elif i == 1:
+                cd, sd = cb, sb
+            elif i == 2:
+                cd, sd = cb, -sb
+            else:
+                cd, sd = ca, -sa
+            vel = vamp * (c0 * cd - s0 * sd)
+            acc = aamp * (s0 * cd + c0 * sd)
+            obx_mean += vel * dbx * wi / (2.0 * half)
+            oby = vel * dby
+            fk = rho * P[P_AMAX] * (1.0 - (xi / half) ** 2) * acc * wi
+            wxf += fk * dbx
+            wyf += fk * dby
+            wnf += fk * dby * xi
+        fy, fn = crossflow_strip(v - oby, xi, r, wi, rho, P[P_CCF], P[P_TC])
+        hy += fy
+        hn += fn
+    uh = u - obx_mean
+    res = resistance_n(uh, rho, P[P_LWL], P[P_WET], P[P_FF], P[P_VOL], P[P_CRMAX], P[P_FNHN], P[P_CREXP])
+    hx = -res * (1.0 if uh > 0.0 else -1.0 if uh < 0.0 else 0.0) - P[P_DU] * u
+    hk = righting_moment_nm(heel, P[P_M], P[P_GM]) - P[P_DP] * p
+    return hx, hy - P[P_DV] * v, hn - P[P_DR] * r, hk, wxf, wyf, wnf
+
+
+@njit(cache=True, inline="always")
+def forces_one(
+    east: float, north: float, yaw: float, u: float, v: float, r: float, heel: float, p: float,
+    rudder: float, sheet: float, wind_e: float, wind_n: float, cur_e: float, cur_n: float,
+    wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray, full: bool, out: np.ndarray,
+) -> None:
+    """All forces and moments on one boat (body FLU, N and N m) into ``out``.
+
+    ``out[0:4]`` always receives the totals ``(X, Y, N, K)``; with ``full`` the whole
+    breakdown of :data:`FORCE_NAMES` is written. ``wdf`` is :func:`wave_depth_factors`.
+    """
+    cy = math.cos(yaw)
+    sy = math.sin(yaw)
+    c = math.cos(heel)
+    s = math.sin(heel)
+    # true wind and current in body axes
+    wx = cy * wind_e + sy * wind_n
+    wy = -sy * wind_e + cy * wind_n
+    ug = u + cy * cur_e + sy * cur_n
+    vg = v - sy * cur_e + cy * cur_n
+    # --- sail: apparent wind at the CE in the heeled sail plane; the boom trails it up to the sheet limit
+    o = P_SAIL
+    zs = P[o + F_ARM]
+    ax = wx - (ug + r * zs * s)
+    an = c * (wy - vg - r * P[o + F_X]) + p * zs
+    sheet_lim = min(max(sheet, 0.0), P[P_SMAX])
+    sp = math.sqrt(ax * ax + an * an)
+    cl = math.cos(sheet_lim)
+    luff = sp > 0.0 and -ax >= sp * cl  # the free boom angle is inside the sheet limit
+    if luff:
+        cb, sb = -ax / sp, an / sp  # the chord lies along the flow
+    else:
+        cb = cl
+        sb = math.sin(sheet_lim) if an >= 0.0 else -math.sin(sheet_lim)
+    sX, sY, sN, sK, salpha = _foil(P, o, ax, an, cb, sb, P[P_RHOA], c, s, zs)
+    # --- waves: phase at the CM and its gradient along the body axis
+    ph0 = 0.0
+    kx = 0.0
+    dbx = 0.0
+    dby = 0.0
+    w_om = wave[1]
+    amp_om = wave[0] * w_om
+    if wave[0] != 0.0:
+        ph0 = wave[2] * (wave[3] * east + wave[4] * north) - w_om * t + wave[5]
+        kx = wave[2] * (wave[3] * cy + wave[4] * sy)
+        dbx = cy * wave[3] + sy * wave[4]
+        dby = -sy * wave[3] + cy * wave[4]
+    # --- keel and rudder
+    kX, kY, kN, kK, kalpha = _fin(P, P_KEEL, 1.0, 0.0, c, s, u, v, r, p, ph0, kx, amp_om * wdf[0], dbx, dby)
+    rX, rY, rN, rK, ralpha = _fin(P, P_RUDDER, math.cos(rudder), math.sin(rudder), c, s, u, v, r, p, ph0, kx,
+                                  amp_om * wdf[1], dbx, dby)
+    # --- hull and waves
+    c0 = math.cos(ph0) if wave[0] != 0.0 else 1.0
+    s0 = math.sin(ph0) if wave[0] != 0.0 else 0.0
+    hX, hY, hN, hK, wX, wY, wN = _hull(P, u, v, r, heel, p, c0, s0, kx, amp_om * wdf[2], dbx, dby, w_om)
+    out[0] = sX + kX + rX + hX + wX
+    out[1] = sY + kY + rY + hY + wY
+    out[2] = sN + kN + rN + hN + wN
+    out[3] = sK + kK + rK + hK
+    if full:
+        vals = (sX, sY, sN, sK, kX, kY, kN, kK, rX, rY, rN, rK, hX, hY, hN, hK, wX, wY, wN)
+        for j in range(19):
+            out[4 + j] = vals[j]
+        out[O_AWA] = math.atan2(-an, -ax)
+        out[O_AWS] = sp
+        if luff:
+            out[O_BOOM] = boom_angle_rad(ax, an, sheet_lim)
+        else:
+            out[O_BOOM] = sheet_lim if an >= 0.0 else -sheet_lim
+        out[O_SALPHA] = salpha
+        out[O_KALPHA] = kalpha
+        out[O_RALPHA] = ralpha
+
+
+@njit(cache=True)
+def deriv_one(x: np.ndarray, rudder: float, sheet: float, wind_e: float, wind_n: float, cur_e: float,
+              cur_n: float, wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray, fbuf: np.ndarray,
+              dx: np.ndarray) -> None:
+    """State derivative of one boat into ``dx`` (layout :data:`STATE_NAMES`); ``fbuf`` is scratch (>= 4,)."""
+    forces_one(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], rudder, sheet,
+               wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, False, fbuf)
+    u = x[IU]
+    v = x[IV]
+    r = x[IR]
+    m11 = P[P_M11]
+    m22 = P[P_M22]
+    cy = math.cos(x[IYAW])
+    sy = math.sin(x[IYAW])
+    dx[IE] = cy * u - sy * v + cur_e
+    dx[IN] = sy * u + cy * v + cur_n
+    dx[IYAW] = r
+    dx[IU] = (fbuf[0] + m22 * v * r) / m11
+    dx[IV] = (fbuf[1] - m11 * u * r) / m22
+    dx[IR] = (fbuf[2] - (m22 - m11) * u * v) / P[P_M33]
+    if P[P_HEEL] > 0.5:
+        dx[IPHI] = x[IP]
+        dx[IP] = fbuf[3] / P[P_M44]
+    else:
+        dx[IPHI] = 0.0
+        dx[IP] = 0.0
+
+
+@njit(cache=True)
+def batch_derivatives(state: np.ndarray, rudder: np.ndarray, sheet: np.ndarray, wind: np.ndarray,
+                      current: np.ndarray, wave: np.ndarray, t: float, P: np.ndarray, out: np.ndarray) -> None:
+    """:func:`deriv_one` over a batch: ``state`` (N, NX) -> ``out`` (N, NX)."""
+    fbuf = np.empty(NF)
+    wdf = wave_depth_factors(wave, P)
+    for i in range(state.shape[0]):
+        deriv_one(state[i], rudder[i], sheet[i], wind[i, 0], wind[i, 1], current[i, 0], current[i, 1],
+                  wave, wdf, t, P, fbuf, out[i])
+
+
+@njit(cache=True)
+def batch_forces(state: np.ndarray, rudder: np.ndarray, sheet: np.ndarray, wind: np.ndarray,
+                 current: np.ndarray, wave: np.ndarray, t: float, P: np.ndarray, out: np.ndarray) -> None:
+    """:func:`forces_one` (full breakdown) over a batch: ``state`` (N, NX) -> ``out`` (N, NF)."""
+    wdf = wave_depth_factors(wave, P)
+    for i in range(state.shape[0]):
+        x = state[i]
+        forces_one(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], rudder[i], sheet[i],
+                   wind[i, 0], wind[i, 1], current[i, 0], current[i, 1], wave, wdf, t, P, True, out[i])

@@ -1,0 +1,233 @@
+"""The :class:`Simulator` facade: N boats of one design in one environment, advanced by batch RK4.
+
+Conventions (DESIGN section 3): world ENU, body FLU, SI, radians. A positive
+rudder turns the boat to port and raises the ENU yaw; the sheet command is the
+sheet limit in [0, sheet_max] and the physics decides the boom side and angle
+(:mod:`sail_sim.sail`). The state is :data:`sail_sim.model.STATE_NAMES` per boat
+(velocities relative to the water); :attr:`Simulator.state` exposes it raw.
+
+Usage::
+
+    sim = Simulator(load_boat("first_class_8"), environment_from_config(cfg, seed=1), n_boats=1)
+    sim.reset(yaw_enu_rad=0.0, u_mps=2.0)
+    for _ in range(1200):
+        sim.step(rudder_cmd_rad=0.05, sheet_cmd_rad=0.6)
+    out = sim.outputs()          # SimOutputs of (N,) arrays
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from sail_sim import model as m
+from sail_sim.boat import BoatParams
+from sail_sim.environment import Environment
+from sail_sim.errors import SimulatorError
+from sail_sim.integrator import SCRATCH, rk4_step
+from sail_sim.params import ModelParams, model_params
+from sail_sim.wind import ConstantWind
+
+
+@dataclass(frozen=True)
+class SimOutputs:
+    """What the simulator shows at time ``t_s``: (N,) arrays unless noted. ENU world, FLU body, SI.
+
+    ``u_water_mps, v_water_mps``: body velocity through the water (what a log
+    measures); ``u_ground_mps, v_ground_mps``: body velocity over ground.
+    ``awa_rad``: apparent wind at the sail's centre of effort, the direction it
+    comes FROM, counter-clockwise from the bow in the FLU frame (+ = port side,
+    0 = head to wind, +-pi = dead astern), in [-pi, pi]; ``aws_mps`` its speed.
+    ``sail_rad``: actual boom angle from the aft centreline, + = boom out to port.
+    ``rudder_rad``: actual rudder angle, + turns to port. ``accel_body_mps2`` (N, 2):
+    the kinematic acceleration over ground in body axes, ``(du/dt - r v, dv/dt + r u)``
+    (no gravity; an accelerometer adds ``g`` projected by the heel).
+    """
+
+    t_s: float
+    east_m: np.ndarray
+    north_m: np.ndarray
+    yaw_enu_rad: np.ndarray
+    u_water_mps: np.ndarray
+    v_water_mps: np.ndarray
+    u_ground_mps: np.ndarray
+    v_ground_mps: np.ndarray
+    r_radps: np.ndarray
+    heel_rad: np.ndarray
+    p_radps: np.ndarray
+    vel_ground_enu_mps: np.ndarray
+    sog_mps: np.ndarray
+    cog_enu_rad: np.ndarray
+    awa_rad: np.ndarray
+    aws_mps: np.ndarray
+    sail_rad: np.ndarray
+    sheet_rad: np.ndarray
+    rudder_rad: np.ndarray
+    true_wind_enu_mps: np.ndarray
+    current_enu_mps: np.ndarray
+    accel_body_mps2: np.ndarray
+
+    def row(self, i: int = 0) -> dict[str, float]:
+        """Boat ``i`` as a flat dict of floats (2-vectors split into ``_e``/``_n`` or ``_x``/``_y``)."""
+        out: dict[str, float] = {"t_s": float(self.t_s)}
+        for f in fields(self):
+            if f.name == "t_s":
+                continue
+            a = getattr(self, f.name)
+            if a.ndim == 2:
+                sfx = ("x", "y") if f.name.endswith("body_mps2") else ("e", "n")
+                out[f"{f.name}_{sfx[0]}"] = float(a[i, 0])
+                out[f"{f.name}_{sfx[1]}"] = float(a[i, 1])
+            else:
+                out[f.name] = float(a[i])
+        return out
+
+
+def _batch(x: np.ndarray | float, n: int, name: str) -> np.ndarray:
+    a = np.asarray(x, dtype=float)
+    if a.ndim == 0:
+        return np.full(n, float(a))
+    if a.shape != (n,):
+        raise SimulatorError(f"{name} must be a scalar or shape ({n},), got shape {a.shape}")
+    return a.astype(float, copy=True)
+
+
+class Simulator:
+    """N boats of one design in one :class:`Environment`, stepped by fixed-step RK4 (default 0.05 s)."""
+
+    def __init__(self, boat: BoatParams | ModelParams, env: Environment | None = None, n_boats: int = 1,
+                 dt_s: float = 0.05) -> None:
+        if not (isinstance(n_boats, int) and n_boats >= 1):
+            raise SimulatorError(f"n_boats must be an integer >= 1, got {n_boats!r}")
+        if not (math.isfinite(dt_s) and 0.0 < dt_s <= 1.0):
+            raise SimulatorError(f"dt_s must be in (0, 1] s, got {dt_s!r}")
+        self.params = boat if isinstance(boat, ModelParams) else model_params(boat)
+        self.boat = self.params.boat
+        self.env = env if env is not None else Environment()
+        self.n = n_boats
+        self.dt_s = float(dt_s)
+        self._wave = np.ascontiguousarray(self.env.wave_vector, dtype=float)
+        base = self.env.wind.base
+        self._steady_wind = isinstance(base, ConstantWind) and self.env.wind.gusts is None
+        self._steady_current = type(self.env.current).__name__ == "UniformCurrent"
+        self._cmd_r = np.zeros(n_boats)
+        self._cmd_s = np.zeros(n_boats)
+        self._sheet = np.zeros(n_boats)
+        self._scratch = np.empty((n_boats, SCRATCH))
+        self.reset()
+
+    # --- state -------------------------------------------------------------------------------------------
+    def reset(self, east_m: np.ndarray | float = 0.0, north_m: np.ndarray | float = 0.0,
+              yaw_enu_rad: np.ndarray | float = 0.0, u_mps: np.ndarray | float = 0.0,
+              v_mps: np.ndarray | float = 0.0, r_radps: np.ndarray | float = 0.0, heel_rad: np.ndarray | float = 0.0,
+              p_radps: np.ndarray | float = 0.0, rudder_rad: np.ndarray | float = 0.0,
+              sheet_rad: np.ndarray | float = 0.0, t_s: float = 0.0) -> None:
+        """Set every boat's pose and velocity (``u_mps, v_mps`` through the water, body FLU) and the clock."""
+        n = self.n
+        st = np.zeros((n, m.NX))
+        for idx, (name, v) in enumerate((("east_m", east_m), ("north_m", north_m), ("yaw_enu_rad", yaw_enu_rad),
+                                         ("u_mps", u_mps), ("v_mps", v_mps), ("r_radps", r_radps),
+                                         ("heel_rad", heel_rad), ("p_radps", p_radps))):
+            st[:, idx] = _batch(v, n, name)
+        if not self.params.heel_enabled:
+            st[:, m.IPHI] = 0.0
+            st[:, m.IP] = 0.0
+        if not np.all(np.isfinite(st)):
+            raise SimulatorError("reset: every initial value must be finite")
+        self.state = st
+        self.rudder_rad = np.clip(_batch(rudder_rad, n, "rudder_rad"), -self.boat.rudder_max_rad,
+                                  self.boat.rudder_max_rad)
+        self._sheet[:] = np.clip(_batch(sheet_rad, n, "sheet_rad"), 0.0, self.boat.sheet_max_rad)
+        self._cmd_r[:] = self.rudder_rad
+        self._cmd_s[:] = self._sheet
+        self.t_s = float(t_s)
+        self._steps = 0
+        self._env_cache: tuple[int, np.ndarray, np.ndarray] | None = None
+
+    def _env_now(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._env_cache is not None and self._env_cache[0] == self._steps:
+            return self._env_cache[1], self._env_cache[2]
+        st = self.state
+        if self._steady_wind and self._steady_current and self._env_cache is not None:
+            w, c = self._env_cache[1], self._env_cache[2]
+        else:
+            e = self.env
+            w = np.ascontiguousarray(e.wind.velocity(self.t_s, st[:, m.IE], st[:, m.IN]))
+            c = np.ascontiguousarray(e.current.velocity(self.t_s, st[:, m.IE], st[:, m.IN]))
+        self._env_cache = (self._steps, w, c)
+        return w, c
+
+    # --- stepping ----------------------------------------------------------------------------------------
+    def step(self, rudder_cmd_rad: np.ndarray | float, sheet_cmd_rad: np.ndarray | float) -> None:
+        """Advance every boat by ``dt_s`` with these commands (scalars or (N,) arrays, rad).
+
+        The rudder slews towards its command at the boat's rate limit and saturates
+        at ``rudder_max``; the sheet command saturates to ``[0, sheet_max]``.
+        """
+        self._set_cmd(self._cmd_r, rudder_cmd_rad, "rudder_cmd_rad")
+        self._set_cmd(self._cmd_s, sheet_cmd_rad, "sheet_cmd_rad")
+        w, c = self._env_now()
+        rk4_step(self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet, w, c, self._wave,
+                 self.t_s, self.dt_s, self.params.P, self._scratch)
+        self._steps += 1
+        self.t_s = self.t_s + self.dt_s
+
+    def _set_cmd(self, buf: np.ndarray, x: np.ndarray | float, name: str) -> None:
+        if isinstance(x, float | int):
+            v = float(x)
+            if not math.isfinite(v):
+                raise SimulatorError(f"{name} must be finite, got {x!r}")
+            buf.fill(v)
+            return
+        a = np.asarray(x, dtype=float)
+        if a.ndim == 0:
+            a = np.full(self.n, float(a))
+        if a.shape != (self.n,):
+            raise SimulatorError(f"{name} must be a scalar or shape ({self.n},), got shape {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise SimulatorError(f"{name} must be finite")
+        buf[:] = a
+
+    def run(self, n_steps: int, rudder_cmd_rad: np.ndarray | float, sheet_cmd_rad: np.ndarray | float,
+            record_every: int = 0) -> list[SimOutputs]:
+        """``n_steps`` steps with fixed commands; with ``record_every`` = k > 0, the outputs every k steps."""
+        rec: list[SimOutputs] = []
+        for k in range(int(n_steps)):
+            self.step(rudder_cmd_rad, sheet_cmd_rad)
+            if record_every and (k + 1) % record_every == 0:
+                rec.append(self.outputs())
+        return rec
+
+    # --- outputs -----------------------------------------------------------------------------------------
+    def forces(self) -> np.ndarray:
+        """The force breakdown (N, NF) at the current state (columns :data:`sail_sim.model.FORCE_NAMES`)."""
+        w, c = self._env_now()
+        out = np.empty((self.n, m.NF))
+        m.batch_forces(self.state, self.rudder_rad, self._sheet, w, c, self._wave, self.t_s, self.params.P, out)
+        return out
+
+    def outputs(self) -> SimOutputs:
+        """The observable quantities of every boat now (see :class:`SimOutputs`)."""
+        st = self.state
+        w, c = self._env_now()
+        f = self.forces()
+        d = np.empty_like(st)
+        m.batch_derivatives(st, self.rudder_rad, self._sheet, w, c, self._wave, self.t_s, self.params.P, d)
+        yaw = st[:, m.IYAW]
+        cy, sy = np.cos(yaw), np.sin(yaw)
+        u, v, r = st[:, m.IU], st[:, m.IV], st[:, m.IR]
+        vel = np.stack([d[:, m.IE], d[:, m.IN]], axis=1)
+        ug = cy * vel[:, 0] + sy * vel[:, 1]
+        vg = -sy * vel[:, 0] + cy * vel[:, 1]
+        acc = np.stack([d[:, m.IU] - r * v, d[:, m.IV] + r * u], axis=1)
+        return SimOutputs(
+            t_s=self.t_s, east_m=st[:, m.IE].copy(), north_m=st[:, m.IN].copy(), yaw_enu_rad=yaw.copy(),
+            u_water_mps=u.copy(), v_water_mps=v.copy(), u_ground_mps=ug, v_ground_mps=vg, r_radps=r.copy(),
+            heel_rad=st[:, m.IPHI].copy(), p_radps=st[:, m.IP].copy(), vel_ground_enu_mps=vel,
+            sog_mps=np.hypot(vel[:, 0], vel[:, 1]), cog_enu_rad=np.arctan2(vel[:, 1], vel[:, 0]),
+            awa_rad=f[:, m.O_AWA].copy(), aws_mps=f[:, m.O_AWS].copy(), sail_rad=f[:, m.O_BOOM].copy(),
+            sheet_rad=self._sheet.copy(), rudder_rad=self.rudder_rad.copy(), true_wind_enu_mps=w.copy(),
+            current_enu_mps=c.copy(), accel_body_mps2=acc,
+        )
