@@ -39,6 +39,7 @@ CORE_MODULES = [
     "sail_msgs_py.msgconv",
     "sail_sim.nodes.sensor_params",
     "sail_sim.nodes.truth_tracker",
+    "sail_sim.nodes.sim_params",
     # sail_sim sensor emulation
     "sail_sim.sensors",
     "sail_sim.sensors.truth",

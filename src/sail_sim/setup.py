@@ -21,6 +21,7 @@ setup(
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
+            "sim_node = sail_sim.nodes.sim_node:main",
             "gps_node = sail_sim.nodes.gps_node:main",
             "wind_vane_node = sail_sim.nodes.wind_vane_node:main",
             "imu_node = sail_sim.nodes.imu_node:main",

@@ -124,6 +124,9 @@ ALL_TOPICS: tuple[Topic, ...] = (
 
 BY_NAME: dict[str, Topic] = {t.name: t for t in ALL_TOPICS}
 
+SIM_PAUSE_SERVICE = "/sim/pause"
+"""std_srvs/SetBool on sim_node: ``data=True`` pauses the simulation, ``False`` runs it."""
+
 FRAME_MAP = "map"
 """World frame id: ENU, origin at the mission origin."""
 FRAME_BASE_LINK = "base_link"

@@ -31,6 +31,8 @@ class NodeInfo:
 
 
 NODES: dict[str, NodeInfo] = {n.name: n for n in (
+    NodeInfo("sim_node", "sail_sim", "sail_sim.nodes.sim_node", "sail_sim.nodes.sim_params:SPECS",
+             "physics and environment: /clock, /sim/odom, /sim/true_wind, /sim/current, /sim/joint_states"),
     NodeInfo("gps_node", "sail_sim", "sail_sim.nodes.gps_node", "sail_sim.nodes.sensor_params:gps_specs",
              "GPS emulator: /gps/fix and /gps/vel from the simulator's ground truth"),
     NodeInfo("wind_vane_node", "sail_sim", "sail_sim.nodes.wind_vane_node",

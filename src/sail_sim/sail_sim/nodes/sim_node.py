@@ -1,0 +1,163 @@
+"""sim_node: the physics and environment core as a ROS node.
+
+It steps :class:`sail_sim.simulator.Simulator` at ``dt_s``, paced against the
+wall clock by ``real_time_factor``, publishes ``/clock`` (every
+``clock_period_s`` of simulated time), the ground truth ``/sim/odom``,
+``/sim/true_wind``, ``/sim/current`` and ``/sim/joint_states`` (every
+``publish_period_s``), and applies the latest ``/cmd/rudder`` and ``/cmd/sail``.
+It can start paused; the std_srvs/SetBool service ``/sim/pause`` pauses
+(``True``) and resumes (``False``). Pacing runs on the steady wall clock, so the
+node works with ``use_sim_time`` like every other node. If it cannot keep up it
+counts an overrun, logs it (rate-limited), and drops the backlog rather than
+falling ever further behind.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from typing import Any
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from sail_msgs_py import msgconv, topics
+from sail_msgs_py.frames import quaternion_from_rpy
+from sail_msgs_py.params import declare_params
+from sail_msgs_py.rosutil import spin_node
+from sail_sim.boat import load_boat
+from sail_sim.environment import environment_from_config
+from sail_sim.nodes.sim_params import SPECS, environment_config
+from sail_sim.simulator import Simulator
+
+TICK_S = 0.005
+"""Wall-clock period of the pacing timer, s."""
+
+
+class SimNode(Node):
+    """See the module docstring."""
+
+    def __init__(self) -> None:
+        super().__init__("sim_node")
+        v = declare_params(self, SPECS)
+        self.values = v
+        env_cfg, base_dir = environment_config(v)
+        env = environment_from_config(env_cfg, seed=int(v["seed"]), base_dir=base_dir)
+        self.boat = load_boat(str(v["boat"]))
+        self.sim = Simulator(self.boat, env, n_boats=1, dt_s=float(v["dt_s"]))
+        self.sim.reset(east_m=v["start_east_m"], north_m=v["start_north_m"], yaw_enu_rad=v["start_yaw_enu_rad"],
+                       u_mps=v["start_speed_mps"])
+        self.rtf = float(v["real_time_factor"])
+        self.rudder_cmd_rad = 0.0
+        self.sheet_cmd_rad = 0.0
+        self.paused = bool(v["paused"])
+        self.overruns = 0
+        self.steps = 0
+        self._next_clock_s = 0.0
+        self._next_pub_s = 0.0
+        self._wall0 = time.monotonic()
+        self._sim0 = self.sim.t_s
+        self._last_overrun_log = -math.inf
+
+        def pub(t: topics.Topic) -> Any:
+            return self.create_publisher(t.msg_class(), t.relative, t.qos.to_rclpy())
+
+        self.pub_clock = pub(topics.CLOCK)
+        self.pub_odom = pub(topics.SIM_ODOM)
+        self.pub_wind = pub(topics.SIM_TRUE_WIND)
+        self.pub_current = pub(topics.SIM_CURRENT)
+        self.pub_joints = pub(topics.SIM_JOINT_STATES)
+        for t, attr in ((topics.CMD_RUDDER, "rudder_cmd_rad"), (topics.CMD_SAIL, "sheet_cmd_rad")):
+            self.create_subscription(t.msg_class(), t.relative, self._setter(attr), t.qos.to_rclpy())
+        from std_srvs.srv import SetBool
+
+        self.create_service(SetBool, topics.SIM_PAUSE_SERVICE.lstrip("/"), self._on_pause)
+        self.create_timer(TICK_S, self._tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._publish_clock()
+        self._publish_truth()
+        self.get_logger().info(
+            f"boat {self.boat.name}, dt {self.sim.dt_s} s, real-time factor {self.rtf:g}, "
+            f"{'paused' if self.paused else 'running'}")
+
+    def _setter(self, attr: str) -> Any:
+        def set_value(msg: Any) -> None:
+            if math.isfinite(msg.data):
+                setattr(self, attr, float(msg.data))
+        return set_value
+
+    def _on_pause(self, request: Any, response: Any) -> Any:
+        self.set_paused(bool(request.data))
+        response.success = True
+        response.message = f"{'paused' if self.paused else 'running'} at t = {self.sim.t_s:.3f} s"
+        return response
+
+    def set_paused(self, paused: bool) -> None:
+        if self.paused and not paused:
+            self._wall0, self._sim0 = time.monotonic(), self.sim.t_s  # re-anchor the pacing
+        self.paused = paused
+        self.get_logger().info(f"{'paused' if paused else 'running'} at t = {self.sim.t_s:.3f} s")
+
+    def _tick(self) -> None:
+        if self.paused:
+            return
+        target_s = self._sim0 + (time.monotonic() - self._wall0) * self.rtf
+        max_behind_s = float(self.values["max_catch_up_s"]) * self.rtf
+        if target_s - self.sim.t_s > max_behind_s:
+            self.overruns += 1
+            now = time.monotonic()
+            if now - self._last_overrun_log > 5.0:
+                self._last_overrun_log = now
+                self.get_logger().warning(
+                    f"overrun: {target_s - self.sim.t_s:.2f} s of simulated time behind at real-time factor "
+                    f"{self.rtf:g} ({self.overruns} overruns); dropping the backlog")
+            self._wall0, self._sim0 = now, self.sim.t_s
+            target_s = self.sim.t_s + self.sim.dt_s
+        while self.sim.t_s + 0.5 * self.sim.dt_s <= target_s:
+            self.sim.step(self.rudder_cmd_rad, self.sheet_cmd_rad)
+            self.steps += 1
+            if self.sim.t_s + 1e-9 >= self._next_clock_s:
+                self._publish_clock()
+            if self.sim.t_s + 1e-9 >= self._next_pub_s:
+                self._publish_truth()
+
+    def _publish_clock(self) -> None:
+        from rosgraph_msgs.msg import Clock as ClockMsg
+
+        self.pub_clock.publish(ClockMsg(clock=msgconv.time_msg(self.sim.t_s)))
+        self._next_clock_s = self.sim.t_s + float(self.values["clock_period_s"])
+
+    def _publish_truth(self) -> None:
+        from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import JointState
+
+        o = self.sim.outputs()
+        t = o.t_s
+        stamp = msgconv.time_msg(t)
+        odom = Odometry()
+        odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, topics.FRAME_MAP, topics.FRAME_BASE_LINK
+        odom.pose.pose.position.x, odom.pose.pose.position.y = float(o.east_m[0]), float(o.north_m[0])
+        q = quaternion_from_rpy(float(o.heel_rad[0]), 0.0, float(o.yaw_enu_rad[0]))
+        (odom.pose.pose.orientation.x, odom.pose.pose.orientation.y, odom.pose.pose.orientation.z,
+         odom.pose.pose.orientation.w) = q
+        tw = odom.twist.twist
+        tw.linear.x, tw.linear.y = float(o.u_ground_mps[0]), float(o.v_ground_mps[0])
+        tw.angular.x, tw.angular.z = float(o.p_radps[0]), float(o.r_radps[0])
+        self.pub_odom.publish(odom)
+        w, c = o.true_wind_enu_mps[0], o.current_enu_mps[0]
+        self.pub_wind.publish(msgconv.vector3_stamped_msg(t, float(w[0]), float(w[1])))
+        self.pub_current.publish(msgconv.vector3_stamped_msg(t, float(c[0]), float(c[1])))
+        js = JointState()
+        js.header.stamp = stamp
+        js.name = [topics.JOINT_RUDDER, topics.JOINT_SAIL]
+        js.position = [float(o.rudder_rad[0]), float(o.sail_rad[0])]
+        self.pub_joints.publish(js)
+        self._next_pub_s = t + float(self.values["publish_period_s"])
+
+
+def main(args: list[str] | None = None) -> None:
+    sys.exit(spin_node(SimNode, args))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,74 @@
+"""sim_node as a real process: clock and ground truth, pause service, rudder sign, bad parameters."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from sail_msgs_py import msgconv, topics
+from sail_msgs_py.frames import rpy_from_quaternion
+from sail_msgs_py.procs import ProcessGroup
+from sail_msgs_py.rosutil import READY_PATTERN, Probe, ros_session
+
+pytestmark = pytest.mark.ros
+REPO = Path(__file__).resolve().parents[3]
+
+
+def yaw_of(odom: object) -> float:
+    o = odom.pose.pose.orientation  # type: ignore[attr-defined]
+    return rpy_from_quaternion(o.x, o.y, o.z, o.w)[2]
+
+
+def call_pause(probe: Probe, paused: bool) -> str:
+    from std_srvs.srv import SetBool
+
+    cli = probe.node.create_client(SetBool, topics.SIM_PAUSE_SERVICE.lstrip("/"))
+    assert probe.spin_until(cli.service_is_ready, 20), "pause service not available"
+    fut = cli.call_async(SetBool.Request(data=paused))
+    assert probe.spin_until(fut.done, 10)
+    return fut.result().message
+
+
+def test_paused_start_then_run_and_rudder_turns_to_port(node_procs: ProcessGroup) -> None:
+    sim = node_procs.start_python("sim", "sail_sim.nodes.sim_node", [
+        "--ros-args", "--params-file", str(REPO / "config" / "nodes" / "sim_node.yaml"),
+        "-p", "paused:=true", "-p", "real_time_factor:=20.0", "-p", "start_speed_mps:=2.0",
+        "-p", "wind_speed_mps:=0.0"])
+    sim.wait_for_log(READY_PATTERN, 60)
+    with ros_session([]):
+        probe = Probe("sim_probe")
+        clocks = probe.collect(topics.CLOCK)
+        odoms = probe.collect(topics.SIM_ODOM)
+        joints = probe.collect(topics.SIM_JOINT_STATES)
+        rudder = probe.publisher(topics.CMD_RUDDER)
+        probe.spin_for(1.5)
+        # Paused: time stands still.
+        assert all(msgconv.stamp_to_s(c.clock) == 0.0 for c in clocks)
+        assert "running" in call_pause(probe, False)
+        from std_msgs.msg import Float64
+
+        assert probe.spin_until(lambda: len(odoms) > 5, 20)
+        yaw0 = yaw_of(odoms[-1])
+        t0 = msgconv.stamp_to_s(odoms[-1].header.stamp)
+        ok = probe.spin_until(lambda: (rudder.publish(Float64(data=math.radians(20.0))) or True)
+                              and msgconv.stamp_to_s(odoms[-1].header.stamp) > t0 + 10.0, 20)
+        assert ok
+        turned = yaw_of(odoms[-1]) - yaw0
+        assert turned > 0.2, f"positive rudder must raise the ENU yaw (turned {turned:.3f} rad)"
+        assert joints[-1].name == ["rudder_joint", "sail_joint"]
+        assert joints[-1].position[0] == pytest.approx(math.radians(20.0), abs=1e-6)
+        stamp = msgconv.stamp_to_s(clocks[-1].clock)
+        assert "paused" in call_pause(probe, True)
+        probe.spin_for(1.0)
+        held = msgconv.stamp_to_s(clocks[-1].clock)
+        probe.spin_for(1.0)
+        assert msgconv.stamp_to_s(clocks[-1].clock) == held >= stamp
+        probe.close()
+
+
+def test_unknown_boat_is_refused(node_procs: ProcessGroup) -> None:
+    p = node_procs.start_python("sim_bad", "sail_sim.nodes.sim_node", ["--ros-args", "-p", "boat:=no_such_boat"])
+    assert p.wait(60) == 2
+    assert "no_such_boat" in p.log_text() and "first_class_8" in p.log_text()
