@@ -60,6 +60,11 @@ class SailControllerConfig(Validated):
     max_sheet_rad: float = param(HALF_PI, lo=0.0, hi=HALF_PI, unit="rad")
     done_sheet_rad: float = param(HALF_PI, lo=0.0, hi=HALF_PI, unit="rad",
                                   doc="the sheet once the mission is done (eased right out)")
+    bear_away_ease_rad: float | None = param(math.radians(20.0), lo=0.0, hi=math.pi, optional=True, unit="rad",
+                                             doc="ease the sheet right out while the boat must bear away by more "
+                                                 "than this (a tight sail pins the bow to the wind); None: never")
+    bear_away_max_twa_rad: float = param(math.radians(40.0), lo=0.0, hi=HALF_PI, unit="rad",
+                                         doc="the bear-away assist only acts closer to the wind than this")
 
     def check(self) -> None:
         if self.min_sheet_rad > self.max_sheet_rad:
@@ -86,6 +91,9 @@ class HeadingControllerConfig(Validated):
     ref_speed_mps: float = param(2.0, lo=0.0, hi=50.0, lo_open=True, unit="m/s")
     speed_floor_mps: float = param(0.5, lo=0.0, hi=50.0, lo_open=True, unit="m/s")
     schedule_exponent: float = param(1.0, lo=0.0, hi=3.0, unit="")
+    astern_speed_mps: float | None = param(0.15, lo=0.0, hi=10.0, optional=True, unit="m/s",
+                                           doc="moving astern faster than this (velocity over ground against the "
+                                               "heading) reverses the rudder sense; None: never")
     nominal_dt_s: float = param(1.0, lo=0.0, hi=60.0, lo_open=True, unit="s",
                                 doc="the step assumed on the first update (then the stamps decide)")
 
@@ -123,6 +131,10 @@ class PilotConfig(Validated):
                                               "(False: wait for the next course task, as the SeaLeon)")
     hold_inside_mark: bool = flag(True, doc="inside the active mark's circle, luff head to wind with the sheet "
                                             "eased until the mark is validated (N fixes need time inside)")
+    hold_twa_rad: float = param(0.0, lo=0.0, hi=math.radians(120.0), unit="rad",
+                                doc="true wind angle held (on the current side) with the sheet eased while holding: "
+                                    "0 = head to wind (stops a keelboat within a few lengths), 90 deg = a luffing "
+                                    "beam reach (keeps steerage, but drifts further)")
     hold_radius_fraction: float = param(0.8, lo=0.1, hi=1.0, unit="",
                                         doc="hold once the dead-reckoned position is this deep inside the radius")
     maneuver_done_tol_rad: float = param(math.radians(15.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",

@@ -14,6 +14,12 @@ All angles rad (ENU yaw), rates rad/s, times s.
 The integrator is also clamped to +-max_rudder. Speed matters because rudder
 force grows with speed squared; the floor keeps the gains finite when the boat
 is nearly stopped.
+
+Going astern (a boat in irons drifts backwards), the rudder works the other
+way round: when the signed speed (``speed_mps`` < 0 means astern, e.g. the GPS
+velocity projected on the heading) is below ``-astern_speed_mps``, the error
+and the yaw rate are negated before the PID, and the integrator restarts at
+each change of direction.
 """
 
 from __future__ import annotations
@@ -44,6 +50,7 @@ class HeadingController:
         self.unsaturated_rad = rudder_rad
         self._last_stamp_s: float | None = None
         self._last_yaw_rad: float | None = None
+        self.astern = False
 
     def scale(self, speed_mps: float | None) -> float:
         """The gain-schedule factor for a speed (1 when scheduling is off or the speed unknown)."""
@@ -54,7 +61,10 @@ class HeadingController:
 
     def update(self, stamp_s: float, yaw_enu_rad: float, desired_yaw_enu_rad: float,
                speed_mps: float | None = None, yaw_rate_radps: float | None = None) -> float:
-        """One controller step at host time ``stamp_s``; returns the rudder command, rad (+ = to port)."""
+        """One controller step at host time ``stamp_s``; returns the rudder command, rad (+ = to port).
+
+        ``speed_mps`` is signed: negative when the boat moves astern.
+        """
         c = self.config
         dt = c.nominal_dt_s if self._last_stamp_s is None else stamp_s - self._last_stamp_s
         if dt <= 0.0:
@@ -66,6 +76,11 @@ class HeadingController:
             r = wrap_pi(yaw_enu_rad - self._last_yaw_rad) / dt
         else:
             r = 0.0
+        astern = c.astern_speed_mps is not None and speed_mps is not None and speed_mps < -c.astern_speed_mps
+        if astern != self.astern:
+            self.astern, self.integral_rad = astern, 0.0
+        if astern:
+            e, r = -e, -r
         s = self.scale(speed_mps)
         u = s * c.kp * e + self.integral_rad - s * c.kd * r
         u_sat = _clip(u, -c.max_rudder_rad, c.max_rudder_rad)
@@ -73,6 +88,6 @@ class HeadingController:
         applied = _clip(u_sat, self.rudder_rad - step, self.rudder_rad + step)
         self.integral_rad += (s * c.ki * e + c.antiwindup_gain * (applied - u)) * dt
         self.integral_rad = _clip(self.integral_rad, -c.max_rudder_rad, c.max_rudder_rad)
-        self.rudder_rad, self.error_rad, self.gain_scale, self.unsaturated_rad = applied, e, s, u
+        self.rudder_rad, self.error_rad, self.gain_scale, self.unsaturated_rad = applied, -e if astern else e, s, u
         self._last_stamp_s, self._last_yaw_rad = stamp_s, yaw_enu_rad
         return applied

@@ -23,9 +23,10 @@ When a mark is validated the course is selected at once (``replan_on_waypoint``)
 Because a mark needs N consecutive fixes inside its circle (50 s at the default
 GPS period, more than a boat takes to cross a 25 m circle), the pilot holds
 inside it (``hold_inside_mark``, mode ``holding``): once the dead-reckoned
-position is within ``hold_radius_fraction`` of the radius, it luffs head to
-wind with the sheet eased until the mark is validated, or until a fix falls
-outside the circle.
+position is within ``hold_radius_fraction`` of the radius (arriving off the
+wind: once the mark is abeam or behind, or within 30 % of the radius, since a
+round-up takes room), it luffs head to wind with the sheet eased until the mark
+is validated, or until a fix falls outside the circle.
 Between fixes the position is dead-reckoned with the GPS velocity. Events
 (waypoints, tacks and jibes, mode changes, watchdog overruns, mission done)
 are collected for :meth:`Pilot.drain_events`.
@@ -262,8 +263,10 @@ class Pilot:
         if yaw is not None:
             desired = self.desired_yaw_enu_rad if self.decision is not None else yaw
             if holding and self.wind_estimate is not None:
-                desired = self.wind_estimate.from_enu_rad
-            speed = self.fix.sog_mps if self.fix is not None else None
+                side = 1.0 if self.wind_estimate.twa_rad(yaw) >= 0.0 else -1.0
+                desired = wrap_pi(self.wind_estimate.from_enu_rad - side * self.config.hold_twa_rad)
+            # signed speed along the heading (negative: going astern), from the GPS velocity
+            speed = self.fix.sog_mps * math.cos(self.fix.cog_enu_rad - yaw) if self.fix is not None else None
             self.rudder_rad = self.heading.update(now_s, yaw, desired, speed, self.yaw_rate_radps)
             if self.maneuvering and abs(wrap_pi(desired - yaw)) < self.config.maneuver_done_tol_rad:
                 self.maneuvering = None
@@ -274,7 +277,8 @@ class Pilot:
         if self.done or holding:
             self.sheet_rad, self.sheet_source = self.config.sail.done_sheet_rad, "done" if self.done else "holding"
         elif w is not None and yaw is not None:
-            cmd = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad)
+            desired_twa = w.twa_rad(self.desired_yaw_enu_rad) if self.decision is not None else None
+            cmd = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad, desired_twa)
             self.sheet_rad, self.sheet_source = cmd.sheet_rad, cmd.source
         self.actuators.set_sheet(self.sheet_rad)
 
@@ -286,13 +290,24 @@ class Pilot:
         else:
             # enter on the dead-reckoned position; stay while the last fix was inside (a stopped boat must not
             # be dead-reckoned out of the circle with the speed it had when it arrived)
-            inside = mark.distance_m(*pos) <= self.config.hold_radius_fraction * mark.radius_m or \
-                (self.mode == "holding" and self.waypoints.inside_count > 0)
+            inside = self._hold_entry(mark, pos) or (self.mode == "holding" and self.waypoints.inside_count > 0)
         if inside:
             self._set_mode(now_s, "holding", f"inside {mark.name or 'the mark'}")
         elif self.mode == "holding":
             self._set_mode(now_s, self.strategy_mode, "left the mark's circle")
         return inside
+
+    def _hold_entry(self, mark: Mark, pos: tuple[float, float]) -> bool:
+        """Close enough to start holding: within ``hold_radius_fraction`` of the radius when arriving close to
+        the wind; off the wind (a round-up takes room) only once the mark is abeam or behind, or very close."""
+        d = mark.distance_m(*pos)
+        if d > self.config.hold_radius_fraction * mark.radius_m:
+            return False
+        w, yaw = self.wind_estimate, self.yaw_enu_rad
+        if w is None or yaw is None or abs(w.twa_rad(yaw)) <= math.pi / 2 or d <= 0.3 * mark.radius_m:
+            return True
+        bearing = math.atan2(mark.north_m - pos[1], mark.east_m - pos[0])
+        return abs(wrap_pi(bearing - yaw)) >= math.pi / 2
 
     def _run_log(self, now_s: float) -> None:
         self._log.append(self.status(now_s))

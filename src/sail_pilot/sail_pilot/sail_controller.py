@@ -9,6 +9,13 @@ apparent wind angle is used (ease the sheet as the wind goes aft)::
     sheet = clip(gain * (|awa| - awa_offset), min_sheet, max_sheet)
 
 with gain 0.5 by default: the classic "boom at half the apparent wind angle".
+
+Bear-away assist: while the boat is closer than ``bear_away_max_twa_rad`` (40 deg)
+to the wind and must bear away by
+more than ``bear_away_ease_rad`` (``|desired twa| - |twa|``), the sheet is
+eased right out (source ``"bear away"``). A sail sheeted in near head to wind
+gives weather helm that the rudder cannot beat at low speed; easing it is how
+a sailor gets out of irons or bears away hard.
 """
 
 from __future__ import annotations
@@ -44,9 +51,15 @@ class SailController:
         c = self.config
         return self._clip(c.fallback_gain * (abs(awa_rad) - c.fallback_awa_offset_rad))
 
-    def command(self, tws_mps: float | None, twa_rad: float | None, awa_rad: float) -> SheetCommand:
-        """The sheet for the wind now: TWS m/s and TWA rad (true, may be None) and AWA rad (apparent)."""
+    def command(self, tws_mps: float | None, twa_rad: float | None, awa_rad: float,
+                desired_twa_rad: float | None = None) -> SheetCommand:
+        """The sheet for the wind now: TWS m/s and TWA rad (true, may be None) and AWA rad (apparent);
+        ``desired_twa_rad`` is the wind angle of the desired heading (for the bear-away assist)."""
         c = self.config
+        if c.bear_away_ease_rad is not None and desired_twa_rad is not None and twa_rad is not None \
+                and abs(twa_rad) < c.bear_away_max_twa_rad \
+                and abs(desired_twa_rad) - abs(twa_rad) > c.bear_away_ease_rad:
+            return SheetCommand(c.max_sheet_rad, "bear away")
         if c.use_polar and self.polar is not None and self.polar.has_sheet and tws_mps is not None \
                 and twa_rad is not None:
             s = self.polar.sheet_rad(tws_mps, twa_rad)

@@ -117,3 +117,36 @@ def test_sail_controller_fallback_and_polar(tmp_path) -> None:
     # next to it, only the converged corners count: at TWS 3.5, TWA 45 the 2 m/s cell alone (0.2)
     assert sp.command(3.5, math.radians(45.0), 0.5).sheet_rad == pytest.approx(0.2)
     assert SailController(SailControllerConfig(use_polar=False), polar).command(3.0, 1.0, 1.0).source == "fallback"
+
+
+def test_astern_reverses_the_rudder_sense() -> None:
+    cfg = _cfg(ki=0.1, astern_speed_mps=0.15)
+    e = math.radians(10.0)
+    ahead = HeadingController(cfg)
+    assert ahead.update(0.0, 0.0, e, speed_mps=0.5) == pytest.approx(e)
+    astern = HeadingController(cfg)
+    # drifting backwards at 0.3 m/s: the same error needs the opposite rudder
+    assert astern.update(0.0, 0.0, e, speed_mps=-0.3) == pytest.approx(-e)
+    assert astern.astern and astern.error_rad == pytest.approx(e)
+    astern.update(1.0, 0.0, e, speed_mps=-0.3)
+    assert astern.integral_rad < 0.0
+    astern.update(2.0, 0.0, e, speed_mps=0.4)  # moving ahead again: the integrator restarts
+    assert not astern.astern and astern.integral_rad == pytest.approx(0.1 * e * 1.0)
+    # -0.1 m/s is within the threshold: still the normal sense
+    assert HeadingController(cfg).update(0.0, 0.0, e, speed_mps=-0.1) == pytest.approx(e)
+    off = HeadingController(_cfg(astern_speed_mps=None))
+    assert off.update(0.0, 0.0, e, speed_mps=-2.0) == pytest.approx(e)
+
+
+def test_bear_away_assist_eases_the_sheet_only_close_to_the_wind() -> None:
+    cfg = SailControllerConfig(bear_away_ease_rad=math.radians(20), bear_away_max_twa_rad=math.radians(40))
+    sc = SailController(cfg)
+    # pinned at 25 deg off the wind, wanting 150: ease right out
+    c = sc.command(5.0, math.radians(25), math.radians(20), desired_twa_rad=math.radians(-150))
+    assert (c.source, c.sheet_rad) == ("bear away", pytest.approx(math.pi / 2))
+    # at 50 deg the sail is drawing: the normal law, so the boat keeps way on while it turns
+    assert sc.command(5.0, math.radians(50), math.radians(40), math.radians(150)).source == "fallback"
+    # a small bear-away (15 deg) does not ease
+    assert sc.command(5.0, math.radians(25), math.radians(20), math.radians(40)).source == "fallback"
+    off = SailController(SailControllerConfig(bear_away_ease_rad=None))
+    assert off.command(5.0, math.radians(25), math.radians(20), math.radians(150)).source == "fallback"
