@@ -46,8 +46,9 @@ def test_decisions_are_mirror_symmetric(sit: Situation, name: str) -> None:
     if sit.distance_m < 1.0 or abs(sit.twa_rad) < 1e-3 or abs(abs(sit.twa_rad) - math.pi) < 1e-3:
         return  # exactly head to wind or dead astern, the side is a convention
     twa_b = sit.twa_of(sit.bearing_rad)
-    if min(abs(twa_b), abs(abs(twa_b) - math.pi)) < 1e-3:
-        return
+    if min(abs(twa_b), abs(abs(twa_b) - math.pi)) < 1e-3 or abs(sit.along_to_go_m) < 1e-6 \
+            or abs(abs(sit.twa_rad) + abs(twa_b) - math.pi) < 1e-3:
+        return  # on a boundary (the wind axis, the mark's perpendicular, a 180 deg turn) rounding picks
     d = get_strategy(name).decide(sit)
     dm = get_strategy(name).decide(_mirror(sit))
     assert dm.mode == d.mode
