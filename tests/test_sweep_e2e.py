@@ -28,7 +28,6 @@ def _rows(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
-@pytest.mark.slow
 @needs_engine
 def test_sweep_cli_jobs2_is_deterministic(tmp_path: Path, capsys) -> None:
     if not (REPO / "config" / "missions" / "default.yaml").is_file():

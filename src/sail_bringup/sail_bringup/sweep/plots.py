@@ -41,28 +41,41 @@ def _groups(runs: Sequence[RunSpec], records: Mapping[str, RunRecord]) -> list[t
 
 def plot_trajectories(path: Path, runs: Sequence[RunSpec], records: Mapping[str, RunRecord],
                       marks: Sequence[tuple[str, float, float, float]], start_enu_m: tuple[float, float],
-                      title: str, dpi: int = 80) -> None:
-    """Every run's track, one colour per setting (all its seeds overlaid), with the marks and their radii."""
+                      title: str, dpi: int = 72) -> None:
+    """One panel per setting with the tracks of all its seeds overlaid, the marks and their radii
+    (shared axes, so the panels compare); a dot where a run ended."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7.0, 7.0), dpi=dpi)
+    groups = _groups(runs, records)
+    ncols = min(3, max(1, len(groups)))
+    nrows = math.ceil(len(groups) / ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.6 * ncols, 3.9 * nrows + 0.4), dpi=dpi, sharex=True,
+                             sharey=True, squeeze=False)
     cmap = plt.get_cmap("tab10")
-    for k, (label, recs) in enumerate(_groups(runs, records)):
+    for k, ax in enumerate(axes.flat):
+        if k >= len(groups):
+            ax.set_visible(False)
+            continue
+        label, recs = groups[k]
         color = cmap(k % 10)
-        for j, rec in enumerate(recs):
+        for rec in recs:
             tr = rec["track"]
-            ax.plot(tr["east_m"], tr["north_m"], "-", color=color, lw=0.9, alpha=0.55,
-                    label=f"{label} ({len(recs)} runs)" if j == 0 else None)
-    ax.plot([start_enu_m[0]], [start_enu_m[1]], "o", color="black", label="start")
-    for name, e, n, r in marks:
-        ax.add_patch(plt.Circle((e, n), r, fill=False, color="tab:red", lw=1.2))
-        ax.plot([e], [n], "x", color="tab:red")
-        ax.annotate(name, (e, n), textcoords="offset points", xytext=(6, 6), color="tab:red")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("east (m)")
-    ax.set_ylabel("north (m)")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+            ax.plot(tr["east_m"], tr["north_m"], "-", color=color, lw=0.8, alpha=0.6)
+            ax.plot(tr["east_m"][-1:], tr["north_m"][-1:], ".", color=color, ms=4)
+        ax.plot([start_enu_m[0]], [start_enu_m[1]], "o", color="black", ms=4)
+        for name, e, n, r in marks:
+            ax.add_patch(plt.Circle((e, n), r, fill=False, color="tab:red", lw=1.0))
+            ax.annotate(name, (e, n), textcoords="offset points", xytext=(5, 5), color="tab:red", fontsize=8)
+        ax.set_title(f"{label} ({len(recs)} runs)", fontsize=9)
+        ax.set_aspect("equal", adjustable="box")
+        ax.grid(True, alpha=0.3)
+        ax.tick_params(labelsize=7)
+    for k, ax in enumerate(axes.flat):
+        if k < len(groups) and k + ncols >= len(groups):  # the lowest visible panel of its column
+            ax.xaxis.set_tick_params(labelbottom=True)
+            ax.set_xlabel("east (m)", fontsize=8)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("north (m)", fontsize=8)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
