@@ -1,0 +1,163 @@
+"""``sailbot open-loop``: sail one boat with fixed rudder and sheet commands and write the run to CSV (and PNG).
+
+User-facing angles are degrees: the wind direction is where it blows FROM and the
+current direction where it flows TO (compass, clockwise from north), the start
+heading is a compass heading, the rudder is positive to port (DESIGN section 3) and
+the sheet is the sheet limit. The CSV is in SI units and radians (ENU/FLU).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+from pathlib import Path
+
+NAME = "open-loop"
+HELP = "simulate one boat with fixed rudder and sheet; write a CSV (and a PNG of the track and speed)"
+
+CSV_COLUMNS = ("t", "east_m", "north_m", "yaw_enu_rad", "u_mps", "v_mps", "r_radps", "heel_rad", "sog_mps",
+               "awa_rad", "aws_mps", "sail_rad", "rudder_rad")
+"""One row per step; ``u_mps, v_mps`` are the body velocity through the water (FLU)."""
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--boat", required=True, metavar="FILE", help="boat file or preset name (config/boats)")
+    p.add_argument("--wind-from-deg", type=float, required=True, metavar="D", help="true wind FROM, compass deg")
+    p.add_argument("--wind-mps", type=float, required=True, metavar="S", help="true wind speed, m/s")
+    g = p.add_argument_group("gusts (Gauss-Markov, off unless a sigma is given)")
+    g.add_argument("--gust-speed-sigma-mps", type=float, default=0.0, metavar="S", help="speed std dev, m/s")
+    g.add_argument("--gust-speed-tau-s", type=float, default=20.0, metavar="T", help="speed correlation time, s")
+    g.add_argument("--gust-dir-sigma-deg", type=float, default=0.0, metavar="D", help="direction std dev, deg")
+    g.add_argument("--gust-dir-tau-s", type=float, default=60.0, metavar="T", help="direction correlation time, s")
+    c = p.add_argument_group("current (uniform)")
+    c.add_argument("--current-to-deg", type=float, default=0.0, metavar="D", help="current flows TO, compass deg")
+    c.add_argument("--current-mps", type=float, default=0.0, metavar="S", help="current speed, m/s")
+    w = p.add_argument_group("waves (regular Airy)")
+    w.add_argument("--waves-height-m", type=float, default=0.0, metavar="H", help="height, peak to trough, m")
+    w.add_argument("--waves-period-s", type=float, default=3.5, metavar="T", help="period, s")
+    w.add_argument("--waves-from-deg", type=float, default=None, metavar="D",
+                   help="waves come FROM, compass deg (default: the wind direction)")
+    p.add_argument("--rudder-deg", type=float, required=True, metavar="R", help="rudder command, deg, + to port")
+    p.add_argument("--sheet-deg", type=float, required=True, metavar="S", help="sheet limit, deg in [0, 90]")
+    p.add_argument("--duration", type=float, required=True, metavar="T", help="simulated time, s")
+    p.add_argument("--dt", type=float, default=0.05, metavar="S", help="integration step, s (default 0.05)")
+    p.add_argument("--heading-deg", type=float, default=0.0, metavar="H0", help="start heading, compass deg")
+    p.add_argument("--speed-mps", type=float, default=0.0, metavar="U0", help="start speed through the water, m/s")
+    p.add_argument("--seed", type=int, default=0, help="seed of the gust processes (default 0)")
+    p.add_argument("--out", required=True, metavar="FILE.csv", help="CSV to write, one row per step")
+    p.add_argument("--plot", default=None, metavar="FILE.png", help="PNG with the track and the speed over time")
+
+
+def environment_config(args: argparse.Namespace) -> dict:
+    """The plain-dict environment (sail_sim.environment format) these options describe."""
+    wind: dict = {"from_deg": args.wind_from_deg, "speed_mps": args.wind_mps}
+    if args.gust_speed_sigma_mps > 0.0 or args.gust_dir_sigma_deg > 0.0:
+        wind["gusts"] = {"speed_sigma_mps": args.gust_speed_sigma_mps, "speed_tau_s": args.gust_speed_tau_s,
+                         "dir_sigma_deg": args.gust_dir_sigma_deg, "dir_tau_s": args.gust_dir_tau_s}
+    cfg: dict = {"wind": wind}
+    if args.current_mps != 0.0:
+        cfg["current"] = {"to_deg": args.current_to_deg, "speed_mps": args.current_mps}
+    if args.waves_height_m > 0.0:
+        from_deg = args.wind_from_deg if args.waves_from_deg is None else args.waves_from_deg
+        cfg["waves"] = {"height_m": args.waves_height_m, "period_s": args.waves_period_s, "from_deg": from_deg}
+    return cfg
+
+
+def _check(args: argparse.Namespace) -> None:
+    from sail_sim.errors import SimulatorError
+
+    for name, ok, allowed in (
+        ("--duration", args.duration > 0.0 and math.isfinite(args.duration), "> 0"),
+        ("--dt", 0.0 < args.dt <= 1.0, "in (0, 1]"),
+        ("--sheet-deg", 0.0 <= args.sheet_deg <= 90.0, "in [0, 90]"),
+        ("--rudder-deg", abs(args.rudder_deg) <= 90.0, "in [-90, 90]"),
+        ("--speed-mps", math.isfinite(args.speed_mps), "finite"),
+    ):
+        if not ok:
+            value = getattr(args, name[2:].replace("-", "_"))
+            raise SimulatorError(f"{name} {value} is out of range; allowed: {allowed}")
+
+
+def plot_run(rows: list[dict[str, float]], path: Path, title: str) -> None:
+    """Track (ENU metres, equal axes) and speed through the water and over ground against time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = [r["t"] for r in rows]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [1, 1.3]})
+    ax1.plot([r["east_m"] for r in rows], [r["north_m"] for r in rows], "b-", lw=1.2)
+    ax1.plot(rows[0]["east_m"], rows[0]["north_m"], "go", label="start")
+    ax1.plot(rows[-1]["east_m"], rows[-1]["north_m"], "rs", label="end")
+    ax1.set_aspect("equal", adjustable="datalim")
+    ax1.set_xlabel("east (m)")
+    ax1.set_ylabel("north (m)")
+    ax1.set_title("track")
+    ax1.grid(True, alpha=0.3)
+    ax1.legend(loc="best")
+    ax2.plot(t, [r["u_mps"] for r in rows], label="speed through water u (m/s)")
+    ax2.plot(t, [r["sog_mps"] for r in rows], "--", label="speed over ground (m/s)")
+    ax2.set_xlabel("time (s)")
+    ax2.set_ylabel("m/s")
+    ax2.grid(True, alpha=0.3)
+    ax3 = ax2.twinx()
+    ax3.plot(t, [math.degrees(r["heel_rad"]) for r in rows], "g:", label="heel (deg)")
+    ax3.set_ylabel("heel (deg, + to starboard)")
+    lines = ax2.get_lines() + ax3.get_lines()
+    ax2.legend(lines, [ln.get_label() for ln in lines], loc="lower right")
+    ax2.set_title("speed and heel")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from sail_msgs_py.frames import heading_deg_to_yaw_enu
+    from sail_sim.boat import load_boat
+    from sail_sim.environment import environment_from_config
+    from sail_sim.simulator import Simulator
+
+    _check(args)
+    boat = load_boat(args.boat)
+    env = environment_from_config(environment_config(args), seed=args.seed)
+    sim = Simulator(boat, env, n_boats=1, dt_s=args.dt)
+    rudder = math.radians(args.rudder_deg)
+    sheet = math.radians(args.sheet_deg)
+    sim.reset(yaw_enu_rad=float(heading_deg_to_yaw_enu(args.heading_deg)), u_mps=args.speed_mps, rudder_rad=rudder,
+              sheet_rad=sheet)
+    n = max(1, round(args.duration / args.dt))
+    rows: list[dict[str, float]] = []
+
+    def record() -> None:
+        o = sim.outputs()
+        rows.append({"t": o.t_s, "east_m": o.east_m[0], "north_m": o.north_m[0], "yaw_enu_rad": o.yaw_enu_rad[0],
+                     "u_mps": o.u_water_mps[0], "v_mps": o.v_water_mps[0], "r_radps": o.r_radps[0],
+                     "heel_rad": o.heel_rad[0], "sog_mps": o.sog_mps[0], "awa_rad": o.awa_rad[0],
+                     "aws_mps": o.aws_mps[0], "sail_rad": o.sail_rad[0], "rudder_rad": o.rudder_rad[0]})
+
+    record()
+    for _ in tqdm(range(n), desc="open-loop", unit="step", disable=n < 20000, leave=False):
+        sim.step(rudder, sheet)
+        record()
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with out.open("w", newline="", encoding="utf-8") as f:
+        wr = csv.writer(f)
+        wr.writerow(CSV_COLUMNS)
+        for r in rows:
+            wr.writerow([f"{r[c]:.6f}" if c == "t" else f"{r[c]:.9g}" for c in CSV_COLUMNS])
+    last = rows[-1]
+    print(f"{boat.name}: {n} steps of {args.dt} s; end at E {last['east_m']:.1f} m, N {last['north_m']:.1f} m, "
+          f"u {last['u_mps']:.2f} m/s ({100 * last['u_mps'] / boat.hull_speed_mps:.0f} % of hull speed), "
+          f"heel {math.degrees(last['heel_rad']):.1f} deg; wrote {out}")
+    if args.plot:
+        title = (f"{boat.name}: wind from {args.wind_from_deg:g} deg at {args.wind_mps:g} m/s, "
+                 f"rudder {args.rudder_deg:g} deg, sheet {args.sheet_deg:g} deg")
+        plot_run(rows, Path(args.plot), title)
+        print(f"wrote {args.plot}")
+    return 0
