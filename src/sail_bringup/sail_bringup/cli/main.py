@@ -28,6 +28,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "sail_bringup.cli.params",
     "sail_bringup.cli.bag",
     "sail_bringup.cli.sweep",
+    "sail_bringup.cli.open_loop",
 )
 """Module paths of the subcommands, in the order ``--help`` lists them."""
 
