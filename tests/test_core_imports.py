@@ -95,6 +95,22 @@ CORE_MODULES = [
     "sail_bringup.bag.plotdata",
     "sail_bringup.bag.plot",
     "sail_bringup.cli.bag",
+    # sail_sim physics and environment core
+    "sail_sim.errors",
+    "sail_sim.boat",
+    "sail_sim.wing",
+    "sail_sim.hull",
+    "sail_sim.sail",
+    "sail_sim.heel",
+    "sail_sim.waves",
+    "sail_sim.wind",
+    "sail_sim.current",
+    "sail_sim.environment",
+    "sail_sim.model",
+    "sail_sim.params",
+    "sail_sim.integrator",
+    "sail_sim.forces",
+    "sail_sim.simulator",
 ]
 
 
