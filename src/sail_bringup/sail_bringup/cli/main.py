@@ -25,6 +25,7 @@ from sail_msgs_py.errors import SailbotError
 
 SUBCOMMANDS: tuple[str, ...] = (
     "sail_bringup.cli.doctor",
+    "sail_bringup.cli.run",
     "sail_bringup.cli.params",
     "sail_bringup.cli.bag",
     "sail_bringup.cli.sweep",
