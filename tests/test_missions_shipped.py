@@ -47,7 +47,7 @@ def test_paper1_scenarios() -> None:
     up, down = load_mission("paper1_upwind"), load_mission("paper1_downwind")
     for m in (up, down):
         assert m.boat == "robot_1m8"
-        assert m.environment["wind"]["speed_mps"] == 1.0
+        assert m.environment["wind"]["speed_mps"] == 2.0  # paper 1's second wind (see the file's comment)
         assert _bearing_deg((m.start.east_m, m.start.north_m), (m.waypoints[0].east_m, m.waypoints[0].north_m)) == 0.0
     assert up.environment["wind"]["from_deg"] == 0.0 and down.environment["wind"]["from_deg"] == 180.0
     assert math.degrees(up.start.yaw_enu_rad) == pytest.approx(160.0)  # heading -70 deg = ENU yaw 160 deg

@@ -22,11 +22,14 @@ sensors:
 waypoints:
   radius_m: 25.0
   points:
-    - {name: WP1, east_m: 600.0, north_m: -1040.0}     # upwind: 1200 m towards 150 deg
-    - {name: WP2, east_m: -150.0, north_m: 260.0}      # downwind: back past the start
+    - {name: WP1, east_m: 740.0, north_m: -1282.0}     # upwind: 1480 m towards 150 deg
+    - {name: WP2, east_m: -45.0, north_m: 78.0}        # downwind: 1570 m back towards 330 deg
 pilot:
   strategy: layline
-  periods: {compass_s: 0.5, rudder_s: 1.0, gps_s: 10.0, wind_s: 5.0, course_s: 60.0, log_s: 5.0}
+  # Table 1 periods, except the GPS task: it reads every 1 Hz fix so that the waypoint rule's five
+  # consecutive fixes take 5 s. At table 1's 10 s the rule needs 50 s inside a 25 m circle, which a
+  # boat at 2.5 m/s only manages by stopping head to wind inside the mark.
+  periods: {compass_s: 0.5, rudder_s: 1.0, gps_s: 1.0, wind_s: 5.0, course_s: 60.0, log_s: 5.0}
 duration_s: 1823.0
 success: {rule: all_waypoints}
 seed: 1

@@ -1,13 +1,14 @@
 # Paper 1's downwind scenario (Alves et al., section 7; SEED_NOTES section 3) on the 1.8 m robot:
-# Vw = 1 m/s from 180 deg (south), desired trajectory psi_traj = 0 deg (due north, dead downwind).
-# A mark 150 m down the trajectory ends the run (the pilot jibes downwind).
+# wind from 180 deg (south), desired trajectory psi_traj = 0 deg (due north, dead downwind).
+# A mark 100 m down the trajectory ends the run (the pilot jibes downwind). Wind 2 m/s rather than
+# paper 1's 1 m/s, for the same reason as paper1_upwind.yaml.
 name: paper1_downwind
-description: paper 1 downwind scenario (1.8 m robot, 1 m/s wind from south, trajectory north)
+description: paper 1 downwind scenario (1.8 m robot, 2 m/s wind from south, trajectory north)
 boat: robot_1m8
 origin: {lat_deg: 38.6900, lon_deg: -9.3000}
 start: {east_m: 0.0, north_m: 0.0, heading_deg: 0.0, speed_mps: 0.0}
 environment:
-  wind: {from_deg: 180.0, speed_mps: 1.0}
+  wind: {from_deg: 180.0, speed_mps: 2.0}
 sensors:
   gps: {rate_hz: 1.0, position_sigma_m: 0.5, position_tau_s: 30.0, velocity_sigma_mps: 0.02}
   wind_vane: {rate_hz: 2.0, angle_sigma_deg: 2.0, speed_sigma_mps: 0.05}
@@ -15,10 +16,12 @@ sensors:
 waypoints:
   radius_m: 5.0
   points:
-    - {name: DOWN, east_m: 0.0, north_m: 150.0}
+    - {name: DOWN, east_m: 0.0, north_m: 100.0}
 pilot:
   strategy: alves
+  strategies:                     # per-strategy tuning, kept when --pilot switches strategy
+    alves: {band_half_width_m: 20.0, anticipation_s: 20.0}
   periods: {compass_s: 0.5, rudder_s: 0.5, gps_s: 1.0, wind_s: 1.0, course_s: 10.0, log_s: 5.0}
-duration_s: 1200.0
+duration_s: 3600.0
 success: {rule: all_waypoints}
 seed: 1

@@ -132,3 +132,38 @@ def test_file_errors(tmp_path: Path) -> None:
     lst.write_text("- 1\n- 2\n")
     with pytest.raises(MissionError, match=r"list\.yaml: a mission file must be a mapping"):
         load_mission(lst)
+
+
+def test_per_strategy_parameters_follow_the_chosen_strategy() -> None:
+    d = copy.deepcopy(BASE)
+    d["pilot"] = {"strategy": "alves", "strategies": {"alves": {"band_half_width_m": 20.0},
+                                                      "layline": {"min_tack_interval_s": 45.0}}}
+    m = mission_from_dict(d, "m.yaml")
+    assert m.pilot["strategy_params"] == {"band_half_width_m": 20.0} and "strategies" not in m.pilot
+    d["pilot"]["strategy"] = "layline"
+    d["pilot"]["strategy_params"] = {"tack_timeout_s": 40.0}
+    m = mission_from_dict(d, "m.yaml")
+    assert m.pilot["strategy_params"] == {"min_tack_interval_s": 45.0, "tack_timeout_s": 40.0}
+
+
+@pytest.mark.parametrize(
+    ("strategies", "match"),
+    [
+        ({"magic": {}}, r"m\.yaml: pilot\.strategies\.magic: \{\} is not a known strategy; known strategies: alves"),
+        ({"alves": {"band_m": 3}}, r"m\.yaml: pilot\.strategies\.alves: .*unknown key 'band_m'"),
+        ({"alves": 3}, r"pilot\.strategies\.alves: 3 must be a mapping"),
+    ],
+)
+def test_per_strategy_parameters_are_validated(strategies, match) -> None:
+    d = copy.deepcopy(BASE)
+    d["pilot"] = {"strategy": "layline", "strategies": strategies}
+    with pytest.raises(MissionError, match=match):
+        mission_from_dict(d, "m.yaml", check_external=False)
+
+
+def test_unknown_strategy_lists_the_known_ones() -> None:
+    d = copy.deepcopy(BASE)
+    d["pilot"] = {"strategy": "magic"}
+    with pytest.raises(MissionError, match=r"m\.yaml: pilot\.strategy: 'magic' is unknown; known strategies: "
+                                           r"alves, layline, sealeon"):
+        mission_from_dict(d, "m.yaml")

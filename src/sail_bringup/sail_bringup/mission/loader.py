@@ -15,6 +15,8 @@ Format (YAML; every key is documented in ``config/missions/default.yaml``)::
         - {name: WP1, east_m: 0, north_m: 800}
         - {name: WP2, lat_deg: 43.001, lon_deg: 5.0, radius_m: 30}
     pilot: {strategy: layline, strategy_params: {...}, periods: {compass_s: 0.5, ...}, ...}
+    #      optional pilot.strategies: {alves: {...}, layline: {...}}: per-strategy parameters, used
+    #      as strategy_params of whichever strategy runs (so --pilot NAME keeps each one's tuning)
     duration_s: 1823
     dt_s: 0.05                    # physics step, s (optional: the simulator's default)
     success: {rule: all_waypoints, max_time_s: 1823}   # or just: all_waypoints
@@ -102,7 +104,7 @@ def mission_from_dict(data: Mapping[str, Any], source: str = "<dict>", check_ext
     seed = top.number("seed", 0, 2**63 - 1, default=0, integer=True)
     boat = top.string("boat")
     env = top.sub("environment", default={}).data
-    pilot_map = top.sub("pilot", default={}).data
+    pilot_map = _resolve_pilot(top)
     sensors = _sensors(top)
     if check_external:
         _check_boat(source, boat)
@@ -253,6 +255,35 @@ def known_strategies() -> tuple[str, ...]:
     from sail_pilot.guidance import available_strategies
 
     return available_strategies()
+
+
+def _resolve_pilot(top: Fields) -> dict[str, Any]:
+    """The pilot mapping for :class:`sail_pilot.config.PilotConfig`: ``pilot.strategies.<name>`` (the
+    tuned parameters of each strategy, so that ``--pilot`` can switch) supplies ``strategy_params`` of the
+    chosen strategy; explicit ``pilot.strategy_params`` keys win."""
+    p = dict(top.sub("pilot", default={}).data)
+    per = p.pop("strategies", None)
+    if per is None:
+        return p
+    f = Fields(top.source, "pilot.strategies", per)
+    name = p.get("strategy", "layline")
+    from sail_msgs_py.errors import SailbotError
+    from sail_pilot.guidance import validate_params
+
+    known = known_strategies()
+    for key, params in f.data.items():
+        if key not in known:
+            f.fail(key, params, f"not a known strategy; known strategies: {', '.join(known)}", verb="is")
+        if not isinstance(params, Mapping):
+            f.fail(key, params, "a mapping of that strategy's parameters")
+        try:
+            validate_params(key, params)
+        except SailbotError as exc:
+            raise MissionError(f"{top.source}: pilot.strategies.{key}: {exc}") from None
+    chosen = dict(f.data.get(name) or {})
+    chosen.update(p.get("strategy_params") or {})
+    p["strategy_params"] = chosen
+    return p
 
 
 def _check_pilot(source: str, pilot: Mapping[str, Any]) -> None:

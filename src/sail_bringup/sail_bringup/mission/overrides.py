@@ -4,7 +4,8 @@
 returns a deep copy with each value replaced. Values are parsed as YAML scalars or flow collections
 (``2.0``, ``true``, ``[10, 20]``, ``{a: 1}``); anything else stays a string. List items are addressed
 by index (``points.1`` or ``points[1]``). A key that the mission format does not know is refused with
-the list of known keys at that level. Under ``environment`` and ``pilot.strategy_params`` the owning
+the list of known keys at that level. Under ``environment``, ``pilot.strategy_params`` and
+``pilot.strategies`` the owning
 package defines the keys: a new key there is accepted here and checked by that package's validator
 when the mission is loaded. No rclpy import.
 """
@@ -34,7 +35,7 @@ SECTION_KEYS: dict[tuple[str, ...], tuple[str, ...]] = {
     ("waypoints",): ("radius_m", "points"),
     ("waypoints", "points", "#"): ("name", "east_m", "north_m", "lat_deg", "lon_deg", "radius_m"),
 }
-FREE_SECTIONS = (("environment",), ("pilot", "strategy_params"))
+FREE_SECTIONS = (("environment",), ("pilot", "strategy_params"), ("pilot", "strategies"))
 
 
 def _dataclass_keys(cls: Any) -> tuple[str, ...]:
@@ -78,6 +79,8 @@ def known_keys(trail: Sequence[str]) -> tuple[str, ...] | None:
             from sail_pilot.config import PilotConfig
         except ImportError:
             return None
+        if len(t) == 1:
+            return (*_dataclass_keys(PilotConfig), "strategies")
         cls: Any = PilotConfig
         for part in t[1:]:
             cls = _nested_class(cls, part)
