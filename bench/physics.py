@@ -1,0 +1,123 @@
+"""Benchmark of the sail_sim physics core: prints figures and ratios against the goals (never asserts).
+
+- start-up: numba compile time of the kernels, cold (empty cache) and warm (cache=True);
+- one boat, all forces on (gusts, current, waves, heel), dt 0.05 s: microseconds per
+  ``Simulator.step`` and the real-time factor (goal: >= 2,000x, i.e. <= 25 us/step);
+- N boats in one batch (default 1,000): boat-steps per second (goal: >= 1e6), through
+  ``Simulator.step`` and through the bare RK4 kernel.
+
+Usage: ``.venv/bin/python bench/physics.py [--boats 1000] [--seconds 3]``. The machine
+is shared: run it when idle, and read the figures as indications.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ALL_FORCES = {
+    "wind": {"from_deg": 0.0, "speed_mps": 6.0,
+             "gusts": {"speed_sigma_mps": 0.8, "speed_tau_s": 20.0, "dir_sigma_deg": 8.0, "dir_tau_s": 60.0}},
+    "current": {"to_deg": 90.0, "speed_mps": 0.3},
+    "waves": {"height_m": 0.3, "period_s": 3.5, "from_deg": 10.0},
+}
+GOAL_US_PER_STEP = 25.0
+GOAL_BOAT_STEPS = 1e6
+STARTUP = (
+    "import time; t0 = time.perf_counter(); "
+    "from sail_sim.boat import load_boat; from sail_sim.simulator import Simulator; "
+    "s = Simulator(load_boat('first_class_8')); s.step(0.0, 0.5); s.outputs(); "
+    "print(time.perf_counter() - t0)"
+)
+
+
+def startup_s(cache_dir: str | None) -> float:
+    env = dict(os.environ)
+    if cache_dir is not None:
+        env["NUMBA_CACHE_DIR"] = cache_dir
+    res = subprocess.run([sys.executable, "-c", STARTUP], capture_output=True, text=True, env=env, check=True)
+    return float(res.stdout.strip().splitlines()[-1])
+
+
+def time_steps(sim: object, n_boats: int, seconds: float) -> float:
+    """Seconds per Simulator.step, measured over about ``seconds``."""
+    rng = np.random.default_rng(0)
+    rudder = rng.uniform(-0.1, 0.1, n_boats) if n_boats > 1 else 0.05
+    sheet = rng.uniform(0.3, 1.2, n_boats) if n_boats > 1 else 0.6
+    for _ in range(20):
+        sim.step(rudder, sheet)  # type: ignore[attr-defined]
+    k = 0
+    t0 = time.perf_counter()
+    while True:
+        for _ in range(50):
+            sim.step(rudder, sheet)  # type: ignore[attr-defined]
+        k += 50
+        dt = time.perf_counter() - t0
+        if dt > seconds:
+            return dt / k
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--boats", type=int, default=1000)
+    ap.add_argument("--seconds", type=float, default=3.0, help="measuring time per figure (s)")
+    ap.add_argument("--skip-startup", action="store_true", help="skip the cold/warm start-up measurement")
+    args = ap.parse_args()
+
+    from sail_sim.boat import load_boat
+    from sail_sim.environment import environment_from_config
+    from sail_sim.integrator import SCRATCH, rk4_step
+    from sail_sim.simulator import Simulator
+
+    print("sail_sim physics benchmark (first_class_8; gusts, current, waves and heel on; dt 0.05 s)")
+    if not args.skip_startup:
+        with tempfile.TemporaryDirectory(prefix="sailbot-numba-") as tmp:
+            cold = startup_s(tmp)
+            warm = startup_s(tmp)
+        print(f"  start-up (import + first step): cold cache {cold:.1f} s (numba compile), warm cache {warm:.2f} s")
+
+    boat = load_boat("first_class_8")
+    sim = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=1, dt_s=0.05)
+    sim.reset(u_mps=2.0)
+    per = time_steps(sim, 1, args.seconds)
+    rtf = 0.05 / per
+    print(f"  1 boat:     {per * 1e6:7.2f} us/step  -> real-time factor {rtf:9.0f}x   "
+          f"(goal >= 2000x, ratio {rtf / 2000.0:.2f})")
+
+    n = args.boats
+    sim = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=n, dt_s=0.05)
+    sim.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)
+    per = time_steps(sim, n, args.seconds)
+    bs = n / per
+    print(f"  {n} boats: {per * 1e3:7.3f} ms/step  -> {bs:10.3g} boat-steps/s (Simulator.step; goal >= 1e6, "
+          f"ratio {bs / GOAL_BOAT_STEPS:.2f})")
+
+    # the bare kernel, environment held: what the physics itself costs
+    w, c = sim._env_now()
+    st = sim.state.copy()
+    rud = np.zeros(n)
+    sh = np.zeros(n)
+    cmd_r = np.full(n, 0.05)
+    cmd_s = np.full(n, 0.6)
+    scratch = np.empty((n, SCRATCH))
+    rk4_step(st, rud, cmd_r, cmd_s, sh, w, c, sim._wave, 0.0, 0.05, sim.params.P, scratch)
+    k = 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < args.seconds:
+        rk4_step(st, rud, cmd_r, cmd_s, sh, w, c, sim._wave, k * 0.05, 0.05, sim.params.P, scratch)
+        k += 1
+    kern = (time.perf_counter() - t0) / k
+    print(f"  {n} boats: {kern * 1e3:7.3f} ms/step  -> {n / kern:10.3g} boat-steps/s (bare RK4 kernel)")
+    print(f"  per boat-step {kern / n * 1e9:.0f} ns = 4 force evaluations of {kern / n / 4 * 1e9:.0f} ns")
+    print(f"  load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
