@@ -51,18 +51,16 @@ def plot_track(path: Path, east_m: Sequence[float], north_m: Sequence[float],
         ax.add_patch(plt.Circle((e, n), r, fill=False, color="tab:red", lw=1.2))
         ax.plot([e], [n], "x", color="tab:red")
         ax.annotate(name, (e, n), textcoords="offset points", xytext=(6, 6), color="tab:red")
-    xs = [*east_m, start[0], *(m[1] for m in marks)]
-    ys = [*north_m, start[1], *(m[2] for m in marks)]
-    span = max(max(xs) - min(xs), max(ys) - min(ys), 50.0)
     we, wn = wind_enu_mps
     tws = math.hypot(we, wn)
-    if tws > 1e-6:
+    if tws > 1e-6:  # an arrow along the mean true wind (where the air goes), in the upper-left corner
         from_deg, _ = enu_to_wind_from_deg(we, wn)
-        L = 0.15 * span
-        x0, y0 = min(xs) + 0.12 * span, max(ys) - 0.05 * span
-        ax.annotate("", xy=(x0 + L * we / tws, y0 + L * wn / tws), xytext=(x0, y0),
-                    arrowprops={"arrowstyle": "->", "lw": 2.0, "color": "black"})
-        ax.text(x0, y0, f"  wind from {from_deg:.0f}°, {tws:.1f} m/s", fontsize=9, va="bottom")
+        cx, cy, L = 0.1, 0.88, 0.07
+        ax.annotate("", xy=(cx + L * we / tws, cy + L * wn / tws), xytext=(cx - L * we / tws, cy - L * wn / tws),
+                    xycoords="axes fraction", textcoords="axes fraction",
+                    arrowprops={"arrowstyle": "-|>", "lw": 2.0, "color": "black"})
+        ax.text(cx + 0.1, cy, f"true wind from {from_deg:.0f}°, {tws:.1f} m/s", transform=ax.transAxes,
+                fontsize=9, va="center", bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"})
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")
