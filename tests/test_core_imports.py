@@ -40,6 +40,7 @@ CORE_MODULES = [
     "sail_sim.nodes.sensor_params",
     "sail_sim.nodes.truth_tracker",
     "sail_sim.nodes.sim_params",
+    "sail_pilot.nodes.pilot_params",
     # sail_sim sensor emulation
     "sail_sim.sensors",
     "sail_sim.sensors.truth",

@@ -6,6 +6,7 @@ The table of nodes is :data:`sail_bringup.graph.registry.NODES`.
 from __future__ import annotations
 
 import ast
+import math
 from pathlib import Path
 
 import pytest
@@ -36,7 +37,8 @@ def test_every_parameter_has_a_description_and_a_range(info: NodeInfo) -> None:
         assert s.description.strip(), f"{info.name}.{s.name} has no description"
         if isinstance(s.default, int | float) and not isinstance(s.default, bool):
             assert s.min is not None and s.max is not None, f"{info.name}.{s.name} has no range"
-            assert s.min <= s.default <= s.max, f"{info.name}.{s.name} default outside its range"
+            if not (s.optional and math.isnan(s.default)):
+                assert s.min <= s.default <= s.max, f"{info.name}.{s.name} default outside its range"
 
 
 @pytest.mark.parametrize("info", INFOS, ids=ids)

@@ -21,7 +21,9 @@ setup(
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
-
+            "guidance_node = sail_pilot.nodes.guidance_node:main",
+            "sail_controller_node = sail_pilot.nodes.sail_controller_node:main",
+            "heading_controller_node = sail_pilot.nodes.heading_controller_node:main",
         ],
     },
 )

@@ -47,6 +47,10 @@ class ParamSpec:
     max: float | None = None
     choices: tuple[str, ...] | None = None
     read_only: bool = False
+    optional: bool = False
+    """A number that may be "not set": NaN (``.nan`` in YAML) stands for None."""
+    element: str = "double"
+    """Element type of a list parameter whose default is empty: ``double``, ``integer`` or ``string``."""
 
     @property
     def allowed(self) -> str:
@@ -66,7 +70,8 @@ class ParamSpec:
 
         lo, hi = num(self.min, "-inf"), num(self.max, "inf")
         kind = type(self.default).__name__ if not isinstance(self.default, list) else "list"
-        return f"{kind} in [{lo}, {hi}]" + (f" {self.unit}" if self.unit else "")
+        unset = " or .nan (not set)" if self.optional else ""
+        return f"{kind} in [{lo}, {hi}]" + (f" {self.unit}" if self.unit else "") + unset
 
     @property
     def full_description(self) -> str:
@@ -89,6 +94,8 @@ def _coerce(spec: ParamSpec, value: Any, where: str) -> Value:
             raise bad("is not an integer")
         v: float | int = float(value) if isinstance(d, float) else int(value)
         if isinstance(v, float) and math.isnan(v):
+            if spec.optional:
+                return v
             raise bad("is not a number (NaN)")
         if (spec.min is not None and v < spec.min) or (spec.max is not None and v > spec.max):
             raise bad("is out of range")
@@ -147,7 +154,7 @@ def declare_params(node: Any, specs: Sequence[ParamSpec]) -> dict[str, Value]:
             additional_constraints=f"allowed: {s.allowed}",
             dynamic_typing=isinstance(s.default, float),  # accept `10` for a float parameter
         )
-        if isinstance(s.default, float) and bounded:
+        if isinstance(s.default, float) and bounded and not s.optional:  # rclpy's range check refuses NaN
             desc.floating_point_range = [FloatingPointRange(
                 from_value=-1e308 if s.min is None else float(s.min),
                 to_value=1e308 if s.max is None else float(s.max), step=0.0)]
@@ -156,7 +163,15 @@ def declare_params(node: Any, specs: Sequence[ParamSpec]) -> dict[str, Value]:
                 from_value=-(2**63) if s.min is None else int(s.min),
                 to_value=2**63 - 1 if s.max is None else int(s.max), step=1)]
         try:
-            raw[s.name] = node.declare_parameter(s.name, s.default, desc).value
+            if isinstance(s.default, list) and not s.default:
+                from rclpy.parameter import Parameter
+
+                kind = {"double": Parameter.Type.DOUBLE_ARRAY, "integer": Parameter.Type.INTEGER_ARRAY,
+                        "string": Parameter.Type.STRING_ARRAY}[s.element]
+                value = node.declare_parameter(s.name, kind, desc).value
+                raw[s.name] = [] if value is None else list(value)
+            else:
+                raw[s.name] = node.declare_parameter(s.name, s.default, desc).value
         except ParameterException as exc:
             given = overrides[s.name].value if s.name in overrides else s.default
             _coerce(s, given, where)  # raises the precise message (type, NaN, range, choice) when it applies
@@ -170,7 +185,9 @@ def declare_params(node: Any, specs: Sequence[ParamSpec]) -> dict[str, Value]:
 def params_yaml(node_name: str, values: Mapping[str, Any], header: Iterable[str] = ()) -> str:
     """A ROS 2 parameter file (``<node>: ros__parameters: ...``) with optional comment lines."""
     lines = [f"# {h}" for h in header]
-    body = yaml.safe_dump({node_name: {"ros__parameters": dict(values)}}, sort_keys=False)
+    # rcl's parameter-file parser cannot type an empty list: leave those out (the node's default applies)
+    kept = {k: v for k, v in values.items() if not (isinstance(v, list | tuple) and len(v) == 0)}
+    body = yaml.safe_dump({node_name: {"ros__parameters": kept}}, sort_keys=False)
     return "\n".join([*lines, body]) if lines else body
 
 
@@ -179,5 +196,7 @@ def specs_yaml(node_name: str, specs: Sequence[ParamSpec]) -> str:
     out = [f"{node_name}:", "  ros__parameters:"]
     for s in specs:
         out.append(f"    # {s.full_description}; allowed: {s.allowed}")
-        out.append("    " + yaml.safe_dump({s.name: s.default}, default_flow_style=True).strip().strip("{}"))
+        line = yaml.safe_dump({s.name: s.default}, default_flow_style=True).strip().strip("{}")
+        # an empty list cannot be typed by rcl's parser: show it commented out
+        out.append(("    # " if isinstance(s.default, list) and not s.default else "    ") + line)
     return "\n".join(out) + "\n"

@@ -41,4 +41,10 @@ NODES: dict[str, NodeInfo] = {n.name: n for n in (
              "IMU/compass emulator: /imu/data"),
     NodeInfo("water_speed_node", "sail_sim", "sail_sim.nodes.water_speed_node",
              "sail_sim.nodes.sensor_params:water_speed_specs", "paddle-wheel emulator: /speed/water"),
+    NodeInfo("guidance_node", "sail_pilot", "sail_pilot.nodes.guidance_node", "sail_pilot.nodes.guidance_node:SPECS",
+             "waypoints, wind estimate and guidance strategy: /pilot/desired_heading, /pilot/mode, /pilot/status"),
+    NodeInfo("sail_controller_node", "sail_pilot", "sail_pilot.nodes.sail_controller_node",
+             "sail_pilot.nodes.sail_controller_node:SPECS", "sheet from the polar or the fallback law: /cmd/sail"),
+    NodeInfo("heading_controller_node", "sail_pilot", "sail_pilot.nodes.heading_controller_node",
+             "sail_pilot.nodes.heading_controller_node:SPECS", "heading PID: /cmd/rudder"),
 )}

@@ -1,0 +1,97 @@
+"""What the three pilot nodes share: sensor subscriptions that fill a SensorPort, a sim-time task clock,
+and the polar lookup.
+
+Readings arrive as ROS messages and are kept as :mod:`sail_msgs_py.readings`
+values, so the pilot core reads exactly what it reads in the in-process engine
+and on the virtual microcontroller. Tasks run from a ROS timer on the node's
+clock (simulation time under ``use_sim_time``) through the core's
+:class:`~sail_pilot.scheduler.TaskScheduler`, so task periods and the watchdog
+behave as in paper 2.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+from rclpy.node import Node
+
+from sail_msgs_py import msgconv, topics
+from sail_msgs_py.params import ParamSpec
+from sail_msgs_py.paths import ConfigNotFoundError, config_dir
+from sail_msgs_py.readings import GpsReading, ImuReading, WindReading
+from sail_pilot.errors import PilotConfigError
+from sail_pilot.polar import Polar
+
+HOST_SPECS = [
+    ParamSpec("tick_s", 0.1, "period of the timer that runs due pilot tasks (node clock)", "s", 0.001, 10.0),
+    ParamSpec("polar", "", "polar for the sail controller and the strategies: a polar folder/CSV path, or a "
+                           "boat name (config/polars/<boat>/); empty = no polar (fallback laws)"),
+]
+
+
+def load_polar(ref: str) -> Polar | None:
+    """A polar from a path or a boat name; None for an empty reference."""
+    if not ref:
+        return None
+    path = Path(ref).expanduser()
+    if not path.exists():
+        try:
+            path = config_dir() / "polars" / ref
+        except ConfigNotFoundError as exc:
+            raise PilotConfigError(f"parameter 'polar' = {ref!r}: {exc}") from exc
+    if not path.exists():
+        raise PilotConfigError(f"parameter 'polar' = {ref!r}: no such polar file or folder ({path})")
+    return Polar.load(path)
+
+
+class SensorInbox:
+    """The latest reading of each sensor, filled by subscriptions: a :class:`sail_pilot.pilot.SensorPort`."""
+
+    def __init__(self) -> None:
+        self.gps: GpsReading | None = None
+        self.wind: WindReading | None = None
+        self.compass: ImuReading | None = None
+        self._vel: Any = None
+
+    def read_gps(self) -> GpsReading | None:
+        return self.gps
+
+    def read_wind(self) -> WindReading | None:
+        return self.wind
+
+    def read_compass(self) -> ImuReading | None:
+        return self.compass
+
+    def subscribe(self, node: Node, gps: bool = True, wind: bool = True, compass: bool = True) -> None:
+        def sub(t: topics.Topic, cb: Any) -> None:
+            node.create_subscription(t.msg_class(), t.relative, cb, t.qos.to_rclpy())
+
+        if gps:
+            sub(topics.GPS_VEL, self._on_vel)
+            sub(topics.GPS_FIX, self._on_fix)
+        if wind:
+            sub(topics.WIND_APPARENT, lambda m: setattr(self, "wind", msgconv.wind_reading_from_msg(m)))
+        if compass:
+            sub(topics.IMU_DATA, lambda m: setattr(self, "compass", msgconv.imu_reading_from_msg(m)))
+
+    def _on_vel(self, msg: Any) -> None:
+        self._vel = msg
+
+    def _on_fix(self, msg: Any) -> None:
+        vel = self._vel
+        if vel is not None and abs(msgconv.stamp_to_s(vel.header.stamp) - msgconv.stamp_to_s(msg.header.stamp)) > 5:
+            vel = None  # a stale velocity is worse than none
+        self.gps = msgconv.gps_reading_from_msgs(msg, vel)
+
+
+def now_s(node: Node) -> float:
+    """The node's clock in seconds (simulation time under use_sim_time)."""
+    return node.get_clock().now().nanoseconds * 1e-9
+
+
+def float_msg(value: float) -> Any:
+    from std_msgs.msg import Float64
+
+    return Float64(data=float(value) if math.isfinite(value) else 0.0)
