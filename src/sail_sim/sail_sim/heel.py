@@ -18,7 +18,10 @@ import math
 
 from numba import njit
 
+from sail_sim import kernel_cache
 from sail_sim.hull import G_MPS2
+
+kernel_cache.ensure_fresh()
 
 
 @njit(cache=True, inline="always")

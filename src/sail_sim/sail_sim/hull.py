@@ -24,6 +24,10 @@ import math
 import numpy as np
 from numba import njit
 
+from sail_sim import kernel_cache
+
+kernel_cache.ensure_fresh()
+
 G_MPS2 = 9.80665
 """Standard gravity, m/s^2."""
 NU_WATER_M2PS = 1.19e-6
@@ -63,7 +67,14 @@ def resistance_n(
     re = u * lwl_m / NU_WATER_M2PS
     rf = 0.5 * rho * wetted_m2 * (1.0 + form_factor) * ittc57_cf(re) * u * u
     fn = u / math.sqrt(G_MPS2 * lwl_m)
-    fnn = fn**cr_exp if fn > 0.0 else 0.0
+    if fn <= 0.0:
+        fnn = 0.0
+    elif cr_exp == math.floor(cr_exp) and cr_exp <= 12.0:  # integer exponent: multiply (no exp/log)
+        fnn = 1.0
+        for _ in range(int(cr_exp)):
+            fnn *= fn
+    else:
+        fnn = fn**cr_exp
     rr = rho * G_MPS2 * vol_m3 * cr_max * fnn / (fnn + fn_half_pow)
     return rf + rr
 

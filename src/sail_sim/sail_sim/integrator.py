@@ -22,7 +22,10 @@ import math
 import numpy as np
 from numba import njit
 
+from sail_sim import kernel_cache
 from sail_sim.model import NF, NX, P_HEEL, P_RMAX, P_RRATE, P_SMAX, deriv_one, wave_depth_factors
+
+kernel_cache.ensure_fresh()
 
 
 @njit(cache=True)
@@ -46,26 +49,28 @@ SCRATCH = 5 * NX + NF
 @njit(cache=True, inline="always")
 def _rk4_one(x: np.ndarray, w: np.ndarray, dr: float, sh: float, we: float, wn: float, ce: float, cn: float,
              wave: np.ndarray, wdf: np.ndarray, t: float, dt: float, P: np.ndarray, heel_on: bool) -> None:
-    """One RK4 step of one boat's state ``x`` (NX,) in place; ``w`` is its scratch row (SCRATCH,)."""
-    k1 = w[0:NX]
-    k2 = w[NX:2 * NX]
-    k3 = w[2 * NX:3 * NX]
-    k4 = w[3 * NX:4 * NX]
+    """One RK4 step of one boat's state ``x`` (NX,) in place; ``w`` is its scratch row (SCRATCH,).
+
+    The four stages run in one loop so that the model is inlined (and compiled) once.
+    """
+    acc = w[0:NX]
+    k = w[NX:2 * NX]
     xt = w[4 * NX:5 * NX]
     fbuf = w[5 * NX:]
-    h2 = 0.5 * dt
-    deriv_one(x, dr, sh, we, wn, ce, cn, wave, wdf, t, P, fbuf, k1)
     for j in range(NX):
-        xt[j] = x[j] + h2 * k1[j]
-    deriv_one(xt, dr, sh, we, wn, ce, cn, wave, wdf, t + h2, P, fbuf, k2)
+        xt[j] = x[j]
+        acc[j] = 0.0
+    for stage in range(4):
+        ts = t if stage == 0 else (t + dt if stage == 3 else t + 0.5 * dt)
+        deriv_one(xt, dr, sh, we, wn, ce, cn, wave, wdf, ts, P, fbuf, k)
+        weight = 1.0 if (stage == 0 or stage == 3) else 2.0
+        h = 0.5 * dt if stage < 2 else dt
+        for j in range(NX):
+            acc[j] += weight * k[j]
+            if stage < 3:
+                xt[j] = x[j] + h * k[j]
     for j in range(NX):
-        xt[j] = x[j] + h2 * k2[j]
-    deriv_one(xt, dr, sh, we, wn, ce, cn, wave, wdf, t + h2, P, fbuf, k3)
-    for j in range(NX):
-        xt[j] = x[j] + dt * k3[j]
-    deriv_one(xt, dr, sh, we, wn, ce, cn, wave, wdf, t + dt, P, fbuf, k4)
-    for j in range(NX):
-        x[j] = x[j] + dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        x[j] = x[j] + dt / 6.0 * acc[j]
     x[2] = (x[2] + math.pi) % (2.0 * math.pi) - math.pi
     if heel_on:
         x[6] = (x[6] + math.pi) % (2.0 * math.pi) - math.pi

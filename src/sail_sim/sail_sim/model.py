@@ -37,10 +37,13 @@ import math
 import numpy as np
 from numba import njit
 
+from sail_sim import kernel_cache
 from sail_sim.heel import righting_moment_nm
 from sail_sim.hull import GAUSS_W, GAUSS_X, crossflow_strip, resistance_n
 from sail_sim.sail import boom_angle_rad
 from sail_sim.wing import wing_force_cs
+
+kernel_cache.ensure_fresh()
 
 STATE_NAMES = ("east_m", "north_m", "yaw_enu_rad", "u_water_mps", "v_water_mps", "r_radps", "heel_rad", "p_radps")
 NX = len(STATE_NAMES)
@@ -258,7 +261,7 @@ def forces_one(
         out[O_RALPHA] = ralpha
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def deriv_one(x: np.ndarray, rudder: float, sheet: float, wind_e: float, wind_n: float, cur_e: float,
               cur_n: float, wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray, fbuf: np.ndarray,
               dx: np.ndarray) -> None:

@@ -26,6 +26,10 @@ import math
 
 from numba import njit
 
+from sail_sim import kernel_cache
+
+kernel_cache.ensure_fresh()
+
 
 @njit(cache=True, inline="always")
 def boom_angle_rad(flow_x: float, flow_n: float, sheet_rad: float) -> float:

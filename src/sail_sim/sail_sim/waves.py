@@ -22,7 +22,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from sail_sim import kernel_cache
 from sail_sim.hull import G_MPS2
+
+kernel_cache.ensure_fresh()
 
 WAVE_VECTOR_LEN = 7
 """Length of :meth:`AiryWave.as_vector`: [a, w, k, d_e, d_n, phase, depth (0 = deep)]."""

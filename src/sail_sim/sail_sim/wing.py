@@ -32,6 +32,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from sail_sim import kernel_cache
+
+kernel_cache.ensure_fresh()
+
 SECTION_LIFT_SLOPE_PER_RAD = 0.9 * 2.0 * math.pi
 """2-D section lift slope a0 of a thin symmetric foil, 1/rad (thin-airfoil 2 pi, times 0.9 for viscous loss)."""
 
