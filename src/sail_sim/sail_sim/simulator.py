@@ -24,11 +24,12 @@ import numpy as np
 
 from sail_sim import model as m
 from sail_sim.boat import BoatParams
+from sail_sim.current import UniformCurrent
 from sail_sim.environment import Environment
 from sail_sim.errors import SimulatorError
 from sail_sim.integrator import SCRATCH, rk4_step
 from sail_sim.params import ModelParams, model_params
-from sail_sim.wind import ConstantWind
+from sail_sim.wind import ConstantWind, apply_gust
 
 
 @dataclass(frozen=True)
@@ -109,9 +110,9 @@ class Simulator:
         self.n = n_boats
         self.dt_s = float(dt_s)
         self._wave = np.ascontiguousarray(self.env.wave_vector, dtype=float)
-        base = self.env.wind.base
-        self._steady_wind = isinstance(base, ConstantWind) and self.env.wind.gusts is None
-        self._steady_current = type(self.env.current).__name__ == "UniformCurrent"
+        self._wind_base: np.ndarray | None = None
+        self._wind_buf = np.zeros((n_boats, 2))
+        self._cur_const: np.ndarray | None = None
         self._cmd_r = np.zeros(n_boats)
         self._cmd_s = np.zeros(n_boats)
         self._sheet = np.zeros(n_boats)
@@ -147,14 +148,27 @@ class Simulator:
         self._env_cache: tuple[int, np.ndarray, np.ndarray] | None = None
 
     def _env_now(self) -> tuple[np.ndarray, np.ndarray]:
+        """Wind and current (N, 2) ENU at the current time and positions, computed once per step."""
         if self._env_cache is not None and self._env_cache[0] == self._steps:
             return self._env_cache[1], self._env_cache[2]
         st = self.state
-        if self._steady_wind and self._steady_current and self._env_cache is not None:
-            w, c = self._env_cache[1], self._env_cache[2]
+        e = self.env
+        if isinstance(e.wind.base, ConstantWind):  # fast path: no per-step allocation
+            if self._wind_base is None:
+                self._wind_base = e.wind.base.velocity(self.t_s, st[:, m.IE], st[:, m.IN])
+            if e.wind.gusts is None:
+                w = self._wind_base
+            else:
+                gs, gd = e.wind.gusts.at(self.t_s)
+                w = self._wind_buf
+                apply_gust(self._wind_base, gs, gd, w)
         else:
-            e = self.env
             w = np.ascontiguousarray(e.wind.velocity(self.t_s, st[:, m.IE], st[:, m.IN]))
+        if isinstance(e.current, UniformCurrent):
+            if self._cur_const is None:
+                self._cur_const = e.current.velocity(self.t_s, st[:, m.IE], st[:, m.IN])
+            c = self._cur_const
+        else:
             c = np.ascontiguousarray(e.current.velocity(self.t_s, st[:, m.IE], st[:, m.IN]))
         self._env_cache = (self._steps, w, c)
         return w, c

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from sail_msgs_py.frames import wind_from_deg_to_enu
 from sail_sim.errors import EnvironmentConfigError
@@ -122,6 +123,20 @@ class StationWind:
         return np.stack([w @ at_e, w @ at_n], axis=1)
 
 
+@njit(cache=True)
+def apply_gust(base: np.ndarray, gust_speed_mps: float, gust_dir_rad: float, out: np.ndarray) -> None:
+    """Gusted wind (N, 2) into ``out``: speed ``max(|w| + g_s, 0)``, direction turned CCW by ``g_d``."""
+    c = math.cos(gust_dir_rad)
+    s = math.sin(gust_dir_rad)
+    for i in range(base.shape[0]):
+        we = base[i, 0]
+        wn = base[i, 1]
+        sp = math.sqrt(we * we + wn * wn)
+        scale = max(sp + gust_speed_mps, 0.0) / sp if sp > 1e-9 else 0.0
+        out[i, 0] = scale * (c * we - s * wn)
+        out[i, 1] = scale * (s * we + c * wn)
+
+
 @dataclass
 class GaussMarkovGusts:
     """Spatially uniform Gauss-Markov gusts in speed (m/s) and direction (rad) on a fixed time grid."""
@@ -183,14 +198,10 @@ class GaussMarkovGusts:
                 float(self._arr_d[k] * (1.0 - f) + self._arr_d[k + 1] * f))
 
     def apply(self, t_s: float, wind_enu: np.ndarray) -> np.ndarray:
-        """Add the gust to base wind vectors (N, 2): speed ``max(|w| + g_s, 0)``, direction turned by ``g_d``."""
+        """Add the gust to base wind vectors (N, 2) (see :func:`apply_gust`)."""
         gs, gd = self.at(t_s)
-        sp = np.hypot(wind_enu[:, 0], wind_enu[:, 1])
-        scale = np.where(sp > 1e-9, np.maximum(sp + gs, 0.0) / np.maximum(sp, 1e-9), 0.0)
-        c, s = math.cos(gd), math.sin(gd)
-        out = np.empty_like(wind_enu)
-        out[:, 0] = scale * (c * wind_enu[:, 0] - s * wind_enu[:, 1])
-        out[:, 1] = scale * (s * wind_enu[:, 0] + c * wind_enu[:, 1])
+        out = np.empty((wind_enu.shape[0], 2))
+        apply_gust(np.ascontiguousarray(wind_enu, dtype=float), gs, gd, out)
         return out
 
 
