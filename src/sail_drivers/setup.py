@@ -20,6 +20,9 @@ setup(
     license="Apache-2.0",
     tests_require=["pytest"],
     entry_points={
-        "console_scripts": [],
+        "console_scripts": [
+            "serial_bridge_node = sail_drivers.bridge.node:main",
+            "nmea_driver_node = sail_drivers.driver.node:main",
+        ],
     },
 )
