@@ -112,6 +112,16 @@ CORE_MODULES = [
     "sail_sim.integrator",
     "sail_sim.forces",
     "sail_sim.simulator",
+    # sail_drivers: serial bridge, NMEA driver and virtual MCU cores (the nodes are the only rclpy users)
+    "sail_drivers.bridge.link",
+    "sail_drivers.bridge.ptylink",
+    "sail_drivers.bridge.protocol",
+    "sail_drivers.bridge.bridge",
+    "sail_drivers.bridge.params",
+    "sail_drivers.driver.core",
+    "sail_drivers.driver.replay",
+    "sail_drivers.driver.params",
+    "sail_drivers.driver.messages",
 ]
 
 

@@ -47,4 +47,11 @@ NODES: dict[str, NodeInfo] = {n.name: n for n in (
              "sail_pilot.nodes.sail_controller_node:SPECS", "sheet from the polar or the fallback law: /cmd/sail"),
     NodeInfo("heading_controller_node", "sail_pilot", "sail_pilot.nodes.heading_controller_node",
              "sail_pilot.nodes.heading_controller_node:SPECS", "heading PID: /cmd/rudder"),
+    NodeInfo("serial_bridge_node", "sail_drivers", "sail_drivers.bridge.node",
+             "sail_drivers.bridge.params:bridge_specs",
+             "serial bridge to the MCU: sensors out as NMEA/HMC6343, RSA/XDR in as /cmd/rudder and /cmd/sail"),
+    NodeInfo("nmea_driver_node", "sail_drivers", "sail_drivers.driver.node",
+             "sail_drivers.driver.params:driver_specs",
+             "NMEA 0183 instruments (serial or capture replay): /gps/fix, /gps/vel, /wind/apparent, /imu/data, "
+             "/speed/water"),
 )}
