@@ -115,6 +115,28 @@ class TaskPeriods(Validated):
 
 
 @dataclass(frozen=True)
+class HoldConfig(Validated):
+    """Holding inside the active mark's circle until it is validated (see :mod:`sail_pilot.holding`)."""
+
+    enabled: bool = flag(True, doc="hold inside the circle (N fixes 10 s apart need ~50 s inside it)")
+    entry_fraction: float = param(0.8, lo=0.1, hi=1.0, unit="",
+                                  doc="start holding once the dead-reckoned position is this deep inside the radius")
+    offwind_pass_fraction: float = param(0.4, lo=0.0, hi=1.0, unit="",
+                                         doc="arriving off the wind, also wait until the boat is this fraction of "
+                                             "the radius downwind of the mark: the round-up carries it back up")
+    core_fraction: float = param(0.4, lo=0.0, hi=1.0, unit="",
+                                 doc="inside this fraction of the radius, stop: luff at hold_twa, sheet eased")
+    exit_fraction: float = param(1.5, lo=1.0, hi=10.0, unit="",
+                                 doc="keep holding (creeping back) while within this multiple of the radius")
+    hold_twa_rad: float = param(0.0, lo=0.0, hi=math.radians(120.0), unit="rad",
+                                doc="true wind angle held (on the current side) to stop: 0 = head to wind")
+    creep_twa_rad: float = param(math.radians(50.0), lo=0.0, hi=math.pi / 2, unit="rad",
+                                 doc="outside the core, creep back to the centre no closer to the wind than this")
+    creep_speed_mps: float = param(0.8, lo=0.0, hi=10.0, unit="m/s",
+                                   doc="creeping faster than this, the sail is depowered")
+
+
+@dataclass(frozen=True)
 class PilotConfig(Validated):
     """Everything the composed :class:`~sail_pilot.pilot.Pilot` needs."""
 
@@ -127,16 +149,9 @@ class PilotConfig(Validated):
     heading: HeadingControllerConfig = field(default_factory=HeadingControllerConfig,
                                              metadata={"nested": HeadingControllerConfig})
     periods: TaskPeriods = field(default_factory=TaskPeriods, metadata={"nested": TaskPeriods})
+    hold: HoldConfig = field(default_factory=HoldConfig, metadata={"nested": HoldConfig})
     replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
                                               "(False: wait for the next course task, as the SeaLeon)")
-    hold_inside_mark: bool = flag(True, doc="inside the active mark's circle, luff head to wind with the sheet "
-                                            "eased until the mark is validated (N fixes need time inside)")
-    hold_twa_rad: float = param(0.0, lo=0.0, hi=math.radians(120.0), unit="rad",
-                                doc="true wind angle held (on the current side) with the sheet eased while holding: "
-                                    "0 = head to wind (stops a keelboat within a few lengths), 90 deg = a luffing "
-                                    "beam reach (keeps steerage, but drifts further)")
-    hold_radius_fraction: float = param(0.8, lo=0.1, hi=1.0, unit="",
-                                        doc="hold once the dead-reckoned position is this deep inside the radius")
     maneuver_done_tol_rad: float = param(math.radians(15.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",
                                          doc="a tack/jibe is over once the heading is this close to the new one")
     dead_reckoning_max_s: float = param(30.0, lo=0.0, hi=3600.0, unit="s",

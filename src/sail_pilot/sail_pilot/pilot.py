@@ -22,11 +22,8 @@ log      snapshot the state (:meth:`Pilot.drain_log`)                    5 s
 When a mark is validated the course is selected at once (``replan_on_waypoint``).
 Because a mark needs N consecutive fixes inside its circle (50 s at the default
 GPS period, more than a boat takes to cross a 25 m circle), the pilot holds
-inside it (``hold_inside_mark``, mode ``holding``): once the dead-reckoned
-position is within ``hold_radius_fraction`` of the radius (arriving off the
-wind: once the mark is abeam or behind, or within 30 % of the radius, since a
-round-up takes room), it luffs head to wind with the sheet eased until the mark
-is validated, or until a fix falls outside the circle.
+inside it (mode ``holding``, :mod:`sail_pilot.holding`): it stops head to wind
+near the centre and creeps back when it drifts, until the mark is validated.
 Between fixes the position is dead-reckoned with the GPS velocity. Events
 (waypoints, tacks and jibes, mode changes, watchdog overruns, mission done)
 are collected for :meth:`Pilot.drain_events`.
@@ -45,6 +42,7 @@ from sail_pilot.config import PilotConfig
 from sail_pilot.events import ManeuverStarted, MissionComplete, ModeChanged, PilotEvent
 from sail_pilot.guidance import Decision, GuidanceStrategy, Situation, get_strategy
 from sail_pilot.heading_controller import HeadingController
+from sail_pilot.holding import HoldCommand, MarkHolder
 from sail_pilot.polar import Polar
 from sail_pilot.sail_controller import SailController
 from sail_pilot.scheduler import TaskRun, TaskScheduler
@@ -116,6 +114,7 @@ class Pilot:
         self.strategy: GuidanceStrategy = get_strategy(config.strategy, config.strategy_params, polar)
         self.sail = SailController(config.sail, polar)
         self.heading = HeadingController(config.heading)
+        self.holder = MarkHolder(config.hold, config.sail.done_sheet_rad, config.sail.min_sheet_rad)
         self.scheduler = TaskScheduler(start_s)
         periods = config.periods.as_dict()
         for name in TASK_ORDER:
@@ -232,6 +231,7 @@ class Pilot:
         if ev is None:
             return
         self._events.append(ev)
+        self.holder.reset()
         if self.waypoints.done:
             self._events.append(MissionComplete(now_s, len(self.waypoints.marks)))
             self._set_mode(now_s, "done", "last mark validated")
@@ -253,61 +253,50 @@ class Pilot:
         self._select_course(now_s, "course task")
 
     def _run_rudder(self, now_s: float) -> None:
-        holding = self._holding(now_s)
-        if not self.done and not holding:
+        hold = self._hold(now_s)
+        if not self.done and hold is None:
             sit = self.situation(now_s)
             d = self.strategy.monitor(sit) if sit is not None else None
             if d is not None:
                 self._apply(now_s, d)
         yaw = self.yaw_enu_rad
-        if yaw is not None:
-            desired = self.desired_yaw_enu_rad if self.decision is not None else yaw
-            if holding and self.wind_estimate is not None:
-                side = 1.0 if self.wind_estimate.twa_rad(yaw) >= 0.0 else -1.0
-                desired = wrap_pi(self.wind_estimate.from_enu_rad - side * self.config.hold_twa_rad)
+        desired = self.desired_yaw_enu_rad if self.decision is not None else yaw
+        if hold is not None:
+            desired = hold.desired_yaw_enu_rad
+        if yaw is not None and desired is not None:
             # signed speed along the heading (negative: going astern), from the GPS velocity
             speed = self.fix.sog_mps * math.cos(self.fix.cog_enu_rad - yaw) if self.fix is not None else None
             self.rudder_rad = self.heading.update(now_s, yaw, desired, speed, self.yaw_rate_radps)
             if self.maneuvering and abs(wrap_pi(desired - yaw)) < self.config.maneuver_done_tol_rad:
                 self.maneuvering = None
-                if not holding:
+                if hold is None:
                     self._set_mode(now_s, self.strategy_mode, "maneuver done")
         self.actuators.set_rudder(self.rudder_rad)
         w = self.wind_estimate
-        if self.done or holding:
-            self.sheet_rad, self.sheet_source = self.config.sail.done_sheet_rad, "done" if self.done else "holding"
+        if self.done:
+            self.sheet_rad, self.sheet_source = self.config.sail.done_sheet_rad, "done"
+        elif hold is not None and hold.sheet_rad is not None:
+            self.sheet_rad, self.sheet_source = hold.sheet_rad, "holding"
         elif w is not None and yaw is not None:
-            desired_twa = w.twa_rad(self.desired_yaw_enu_rad) if self.decision is not None else None
+            desired_twa = w.twa_rad(desired) if desired is not None else None
             cmd = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad, desired_twa)
             self.sheet_rad, self.sheet_source = cmd.sheet_rad, cmd.source
         self.actuators.set_sheet(self.sheet_rad)
 
-    def _holding(self, now_s: float) -> bool:
-        """Whether to hold inside the active mark now (and switch the mode label in and out of ``holding``)."""
-        mark, pos = self.waypoints.active, self.position_enu_m(now_s)
-        if not self.config.hold_inside_mark or mark is None or pos is None:
-            inside = False
+    def _hold(self, now_s: float) -> HoldCommand | None:
+        """The holding command (see :mod:`sail_pilot.holding`), switching the mode in and out of ``holding``."""
+        mark, pos, w = self.waypoints.active, self.position_enu_m(now_s), self.wind_estimate
+        cmd = None
+        if mark is not None and pos is not None and w is not None and self.yaw_enu_rad is not None:
+            sog = self.fix.sog_mps if self.fix is not None else 0.0
+            cmd = self.holder.update(mark, pos[0], pos[1], w.from_enu_rad, self.yaw_enu_rad, sog)
         else:
-            # enter on the dead-reckoned position; stay while the last fix was inside (a stopped boat must not
-            # be dead-reckoned out of the circle with the speed it had when it arrived)
-            inside = self._hold_entry(mark, pos) or (self.mode == "holding" and self.waypoints.inside_count > 0)
-        if inside:
-            self._set_mode(now_s, "holding", f"inside {mark.name or 'the mark'}")
+            self.holder.reset()
+        if cmd is not None:
+            self._set_mode(now_s, "holding", f"{cmd.phase} at {mark.name or 'the mark'}")
         elif self.mode == "holding":
             self._set_mode(now_s, self.strategy_mode, "left the mark's circle")
-        return inside
-
-    def _hold_entry(self, mark: Mark, pos: tuple[float, float]) -> bool:
-        """Close enough to start holding: within ``hold_radius_fraction`` of the radius when arriving close to
-        the wind; off the wind (a round-up takes room) only once the mark is abeam or behind, or very close."""
-        d = mark.distance_m(*pos)
-        if d > self.config.hold_radius_fraction * mark.radius_m:
-            return False
-        w, yaw = self.wind_estimate, self.yaw_enu_rad
-        if w is None or yaw is None or abs(w.twa_rad(yaw)) <= math.pi / 2 or d <= 0.3 * mark.radius_m:
-            return True
-        bearing = math.atan2(mark.north_m - pos[1], mark.east_m - pos[0])
-        return abs(wrap_pi(bearing - yaw)) >= math.pi / 2
+        return cmd
 
     def _run_log(self, now_s: float) -> None:
         self._log.append(self.status(now_s))

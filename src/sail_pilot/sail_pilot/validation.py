@@ -56,11 +56,6 @@ def flag(default: bool, doc: str = "") -> Any:
     return field(default=default, metadata={"bool": True, "doc": doc})
 
 
-def nested(factory: type, doc: str = "") -> Any:
-    """A nested config section (another :class:`Validated` dataclass)."""
-    return field(default_factory=factory, metadata={"nested": factory, "doc": doc})
-
-
 def _fmt_range(meta: Mapping[str, Any]) -> str:
     lo, hi = meta["lo"], meta["hi"]
     left = "]" if meta.get("lo_open") else "["

@@ -209,7 +209,8 @@ def test_holding_inside_the_mark_collects_the_fixes(toy) -> None:
     t_hold = max(t for t, m in modes if m == "holding")
     assert 30.0 <= t_wp - t_hold <= 60.0  # five fixes 10 s apart, the first may come before the hold
     inside = [r for r in held.logs if r.mode == "holding"]
-    assert inside and all(r.sheet_source == "holding" for r in inside)
-    free = toy.sail(_cfg("layline", hold_inside_mark=False), marks, yaw_deg=20.0, polar=toy.polar())
+    assert inside and any(r.sheet_source == "holding" for r in inside)  # stopped with the sheet eased
+    assert all(r.distance_to_mark_m <= 1.5 * 25.0 for r in inside)
+    free = toy.sail(_cfg("layline", hold={"enabled": False}), marks, yaw_deg=20.0, polar=toy.polar())
     t_free = free.times("waypoint")[0] if free.times("waypoint") else math.inf
     assert t_free > t_wp + 60.0  # sailing through a 25 m circle at 1.3 m/s does not give 5 fixes in a row
