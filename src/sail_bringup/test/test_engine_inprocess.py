@@ -24,8 +24,11 @@ def _run(tmp: Path, name: str, overrides=SHORT, **kw):
 def test_short_run_writes_every_file_with_the_expected_rows(tmp_path: Path) -> None:
     res = _run(tmp_path, "a")
     out = tmp_path / "a"
-    for f in ("trajectory.csv", "events.csv", "summary.json", "mission.yaml"):
+    for f in ("trajectory.csv", "events.csv", "summary.json", "mission.yaml", "pilot_log.csv"):
         assert (out / f).is_file(), f
+    log = list(csv.DictReader((out / "pilot_log.csv").open()))
+    assert len(log) == 25 and float(log[1]["stamp_s"]) == pytest.approx(5.0)  # the log task, every 5 s
+    assert load_mission(out / "mission.yaml").raw == load_mission("default", SHORT).raw | {"name": "default"}
     rows = list(csv.DictReader((out / "trajectory.csv").open()))
     assert list(rows[0]) == [c for c, _ in TRAJECTORY_COLUMNS]
     assert len(rows) == 121  # t = 0..120 s at 1 s

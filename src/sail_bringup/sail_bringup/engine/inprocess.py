@@ -10,7 +10,8 @@ Discrete-event loop on the physics grid ``t_k = k * dt`` (the simulator's step):
 4. the physics advances one step with the latched commands.
 
 The same seed and mission give the same bytes in ``summary.json`` (no wall-clock value in it).
-Memory is flat: rows and events are streamed, plots use a bounded decimated copy. No rclpy import.
+Memory is flat: rows, events and the pilot's log records are streamed, plots use a bounded decimated
+copy. No rclpy import.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from typing import Any
 import yaml
 
 from sail_bringup.engine.metrics import RunMetrics, cross_track_m, vmg_towards
-from sail_bringup.engine.outputs import EventWriter, TrajectoryWriter, write_summary
+from sail_bringup.engine.outputs import EventWriter, RecordWriter, TrajectoryWriter, write_summary
 from sail_bringup.engine.plots import Decimator, plot_track, plot_vmg
 from sail_bringup.engine.registry import RunOptions, RunResult
 from sail_bringup.engine.world import World, build_world
@@ -43,6 +44,7 @@ class _Run:
         m = world.mission
         self.traj = TrajectoryWriter(out_dir / "trajectory.csv")
         self.events = EventWriter(out_dir / "events.csv")
+        self.pilot_log = RecordWriter(out_dir / "pilot_log.csv")
         self.metrics = RunMetrics()
         self.validated: list[float | None] = [None] * len(m.waypoints)
         self.cmd_tacks: list[float] = []
@@ -56,6 +58,8 @@ class _Run:
 
     # -- events ---------------------------------------------------------------------------------------
     def _drain(self) -> None:
+        for rec in self.w.pilot.drain_log():
+            self.pilot_log.write(rec.as_row())
         for ev in self.w.pilot.drain_events():
             row = ev.as_row()
             self.events.write(row["stamp_s"], row["kind"], row["detail"])
@@ -150,6 +154,7 @@ class _Run:
                 bar.close()
             self.traj.close()
             self.events.close()
+            self.pilot_log.close()
 
     # -- results --------------------------------------------------------------------------------------
     def summary(self) -> dict[str, Any]:
@@ -229,7 +234,7 @@ def run_inprocess(mission: Mission, out_dir: str | Path, options: RunOptions | N
     summary = run.summary()
     write_summary(out / "summary.json", summary)
     files = {"trajectory": out / "trajectory.csv", "events": out / "events.csv", "summary": out / "summary.json",
-             "mission": out / "mission.yaml"}
+             "mission": out / "mission.yaml", "pilot_log": out / "pilot_log.csv"}
     if options.plots:
         files.update(run.plots(out))
     return RunResult(out, summary, bool(summary["success"]), wall, run.t_end_s, files)

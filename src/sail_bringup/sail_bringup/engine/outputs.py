@@ -1,4 +1,5 @@
-"""Run outputs streamed to disk: ``trajectory.csv``, ``events.csv`` and the byte-stable ``summary.json``.
+"""Run outputs streamed to disk: ``trajectory.csv``, ``events.csv``, ``pilot_log.csv`` (the pilot's own
+log task, paper 2's data logging) and the byte-stable ``summary.json``.
 
 Rows are formatted with fixed precision, so that the same seed and mission give the same bytes,
 and written through a buffered file (memory stays flat however long the run). No rclpy import.
@@ -77,6 +78,35 @@ class EventWriter:
         detail = detail.replace(",", ";").replace("\n", " ")
         self._f.write(f"{stamp_s:.2f},{kind},{detail}\n")
         self.counts[kind] = self.counts.get(kind, 0) + 1
+
+    def close(self) -> None:
+        self._f.close()
+
+
+class RecordWriter:
+    """Streams flat records (mappings of str/int/float/bool) to a CSV file; the first record's keys are
+    the columns. Floats get 7 significant digits (byte-stable)."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = Path(path)
+        self._f: TextIO = self.path.open("w", newline="", buffering=1 << 16)
+        self._cols: list[str] | None = None
+        self.rows = 0
+
+    @staticmethod
+    def _cell(v: Any) -> str:
+        if isinstance(v, bool):
+            return "1" if v else "0"
+        if isinstance(v, float):
+            return "nan" if not math.isfinite(v) else f"{v:.7g}"
+        return str(v).replace(",", ";")
+
+    def write(self, record: Mapping[str, Any]) -> None:
+        if self._cols is None:
+            self._cols = list(record)
+            self._f.write(",".join(self._cols) + "\n")
+        self._f.write(",".join(self._cell(record[c]) for c in self._cols) + "\n")
+        self.rows += 1
 
     def close(self) -> None:
         self._f.close()
