@@ -30,6 +30,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "sail_bringup.cli.bag",
     "sail_bringup.cli.sweep",
     "sail_bringup.cli.open_loop",
+    "sail_bringup.cli.mcu",
 )
 """Module paths of the subcommands, in the order ``--help`` lists them."""
 
