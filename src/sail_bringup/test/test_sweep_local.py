@@ -105,7 +105,7 @@ def test_serial_sweep_results_table_and_plots(base: Path, tmp_path: Path) -> Non
     table = res.files["table"].read_text()
     cell = f"{statistics.fmean(t1):.1f} ± {statistics.stdev(t1):.1f}"
     assert f"| 0.5 | {cell} |" in table
-    assert "| compass period (s) | WP1 (s) | WP2 (s) | success | tacks |" in table
+    assert "| compass period (s) | WP1 (s) | WP2 (s) | success | tacks (made / commanded) |" in table
     assert "| not reached | 0/2 |" in table.split("| 5 |")[1].splitlines()[0] + "|"
     assert "## Failed runs (2)" in table and "`s01-r02`: RuntimeError" in table
     for name in ("trajectories", "vmg"):

@@ -37,7 +37,7 @@ def test_results_and_table_from_records(tmp_path: Path) -> None:
                                 "labels": {"pilot.periods.compass_s": "compass period (s)"}}, "e")
     runs = [_spec(1, 1, 4.0, 2), _spec(0, 0, 1.0, 1), _spec(0, 1, 1.0, 2), _spec(1, 0, 4.0, 1)]
     summ = {"waypoints": [{"name": "WP1", "validated_s": 912.7049}, {"name": "WP2", "validated_s": None}],
-            "distance_m": 2345.678, "tacks": 7, "jibes": 1, "mean_vmg_mps": 0.81234}
+            "distance_m": 2345.678, "tacks": 7, "commanded_tacks": 9, "jibes": 1, "mean_vmg_mps": 0.81234}
     recs = {
         "s00-r00": record_from_result("s00-r00", summ, False, 1823.0),
         "s00-r01": record_from_result("s00-r01", {**summ, "waypoints": [{"name": "WP1", "validated_s": 932.9},
@@ -47,32 +47,38 @@ def test_results_and_table_from_records(tmp_path: Path) -> None:
                                       False, 1823.0),
         "s01-r01": failed_record("s01-r01", ValueError(f"boom in {tmp_path}/runs/s01-r01\nsecond line")),
     }
+    for rid, frac in (("s00-r00", 0.2), ("s00-r01", 0.3), ("s01-r00", 0.12345)):
+        recs[rid].update(maneuver_frac=frac, mean_stw_mps=2.0 + frac)
     text = results_csv_text(exp, runs, recs, 2, scrub=[str(tmp_path)])
     lines = text.splitlines()
     assert lines[0] == ("run_id,setting,pilot.periods.compass_s,seed,status,success,wp1_s,wp2_s,sim_time_s,"
-                        "distance_m,tacks,jibes,mean_vmg_mps,error")
-    assert lines[1] == "s00-r00,compass_s=1,1,1,ok,false,912.70,,1823.00,2345.7,7,1,0.812,"
-    assert lines[2] == "s00-r01,compass_s=1,1,2,ok,true,932.90,1782.60,1782.60,2345.7,7,1,0.812,"
-    assert lines[3] == "s01-r00,compass_s=4,4,1,ok,false,,,1823.00,2345.7,7,1,0.812,"
-    assert lines[4] == "s01-r01,compass_s=4,4,2,failed,,,,,,,,,ValueError: boom in runs/s01-r01 second line"
+                        "distance_m,tacks,commanded_tacks,jibes,maneuver_frac,mean_stw_mps,mean_vmg_mps,error")
+    assert lines[1] == "s00-r00,compass_s=1,1,1,ok,false,912.70,,1823.00,2345.7,7,9,1,0.200,2.200,0.812,"
+    assert lines[2] == "s00-r01,compass_s=1,1,2,ok,true,932.90,1782.60,1782.60,2345.7,7,9,1,0.300,2.300,0.812,"
+    assert lines[3] == "s01-r00,compass_s=4,4,1,ok,false,,,1823.00,2345.7,7,9,1,0.123,2.123,0.812,"
+    assert lines[4] == "s01-r01,compass_s=4,4,2,failed,,,,,,,,,,,,ValueError: boom in runs/s01-r01 second line"
     stats = summarise(runs, recs, 2)
     assert [(s.n_runs, s.n_ok, s.n_success) for s in stats] == [(2, 2, 1), (2, 1, 0)]
     md = table_markdown(exp, stats, ["WP1", "WP2"], "default")
-    assert ("| compass period (s) | WP1 (s) | WP2 (s) | success | tacks | distance (m) | mean VMG (m/s) "
-            "| failed runs |") in md
-    assert "| 1 | 922.8 ± 14.3 | 1782.6 (1/2) | 1/2 | 7.0 ± 0.0 | 2346 ± 0 | 0.812 ± 0.000 | 0/2 |" in md
-    assert "| 4 | not reached | not reached | 0/1 | 7.0 | 2346 | 0.812 | 1/2 |" in md
+    assert ("| compass period (s) | WP1 (s) | WP2 (s) | success | tacks (made / commanded) | time tacking or "
+            "jibing (%) | distance (m) | mean VMG (m/s) | failed runs |") in md
+    assert ("| 1 | 922.8 ± 14.3 | 1782.6 (1/2) | 1/2 | 7.0 ± 0.0 / 9.0 ± 0.0 | 25 ± 7 | 2346 ± 0 | 0.812 ± 0.000 "
+            "| 0/2 |") in md
+    assert "| 4 | not reached | not reached | 0/1 | 7.0 / 9.0 | 12 | 2346 | 0.812 | 1/2 |" in md
     assert "- `s01-r01`: ValueError: boom in" in md
 
 
 def test_read_track_decimates_and_keeps_the_last_row(tmp_path: Path) -> None:
     p = tmp_path / "trajectory.csv"
-    rows = ["t_s,east_m,north_m,vmg_mps,extra"] + [f"{t},{t * 2},{-t},{0.5},x" for t in range(2501)]
+    rows = ["t_s,east_m,north_m,vmg_mps,mode,u_water_mps"]
+    rows += [f"{t},{t * 2},{-t},{0.5},{'tacking' if t % 10 == 0 else 'upwind'},{1 + t % 2}" for t in range(2501)]
     p.write_text("\n".join(rows) + "\n")
-    tr = read_track(p, max_points=1000)
+    tr, maneuver_frac, stw = read_track(p, max_points=1000)
+    assert maneuver_frac == pytest.approx(251 / 2501) and stw == pytest.approx((1251 + 2 * 1250) / 2501)
     assert tr["t_s"][:2] == [0.0, 3.0] and tr["t_s"][-1] == 2500.0 and len(tr["t_s"]) <= 1001
     assert tr["east_m"][-1] == 5000.0 and tr["north_m"][-1] == -2500.0
-    assert read_track(tmp_path / "missing.csv") == {"t_s": [], "east_m": [], "north_m": [], "vmg_mps": []}
+    tr, frac, stw = read_track(tmp_path / "missing.csv")
+    assert tr == {"t_s": [], "east_m": [], "north_m": [], "vmg_mps": []} and math.isnan(frac) and math.isnan(stw)
 
 
 def test_vmg_on_grid_means_over_the_runs_still_sailing() -> None:

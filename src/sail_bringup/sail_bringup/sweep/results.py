@@ -3,8 +3,9 @@
 Columns: ``run_id``, ``setting`` (label), one column per grid key (its value), ``seed``, ``status``
 (``ok``/``failed``), ``success`` (the mission's rule: ``true``/``false``, empty for a failed run),
 ``wp1_s`` .. ``wpN_s`` (validation time of each mark in s, empty when not reached), ``sim_time_s``,
-``distance_m``, ``tacks``, ``jibes``, ``mean_vmg_mps`` and ``error``. Floats have a fixed number of
-decimals; there is no wall time, timestamp or absolute path. No rclpy import.
+``distance_m``, ``tacks`` (made), ``commanded_tacks``, ``jibes``, ``maneuver_frac`` (share of the run
+spent tacking or jibing), ``mean_stw_mps`` (speed through water), ``mean_vmg_mps`` and ``error``.
+Floats have a fixed number of decimals; there is no wall time, timestamp or absolute path. No rclpy import.
 """
 
 from __future__ import annotations
@@ -24,7 +25,10 @@ METRIC_FORMATS: tuple[tuple[str, str], ...] = (
     ("sim_time_s", "{:.2f}"),
     ("distance_m", "{:.1f}"),
     ("tacks", "{:d}"),
+    ("commanded_tacks", "{:d}"),
     ("jibes", "{:d}"),
+    ("maneuver_frac", "{:.3f}"),
+    ("mean_stw_mps", "{:.3f}"),
     ("mean_vmg_mps", "{:.3f}"),
 )
 

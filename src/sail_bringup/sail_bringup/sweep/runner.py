@@ -41,7 +41,14 @@ class RunRecord(TypedDict, total=False):
     sim_time_s: float
     distance_m: float
     tacks: int
+    """Tacks the boat made (the true wind crossed the bow)."""
+    commanded_tacks: int
+    """Tacks the pilot commanded (more than ``tacks`` when it reversed a tack before it was done)."""
     jibes: int
+    maneuver_frac: float
+    """Fraction of the trajectory rows in a tacking or jibing mode."""
+    mean_stw_mps: float
+    """Mean speed through the water (trajectory ``u_water_mps``), m/s."""
     mean_vmg_mps: float
     wall_time_s: float
     track: dict[str, list[float]]
@@ -82,7 +89,7 @@ def run_one(payload: Mapping[str, Any]) -> RunRecord:
                              trajectory_period_s=float(payload.get("trajectory_period_s", 1.0)))
         result = engine(mission, out, options)
         rec = record_from_result(rid, result.summary, bool(result.success), float(result.sim_time_s))
-        rec["track"] = read_track(out / "trajectory.csv")
+        rec["track"], rec["maneuver_frac"], rec["mean_stw_mps"] = read_track(out / "trajectory.csv")
     except Exception as exc:  # a failed run is data, not a crash of the sweep
         rec = failed_record(rid, exc)
         try:
@@ -101,8 +108,9 @@ def failed_record(run_id: str, exc: BaseException | str) -> RunRecord:
     if len(text) > MAX_ERROR_CHARS:
         text = text[: MAX_ERROR_CHARS - 3] + "..."
     return RunRecord(run_id=run_id, status="failed", error=text or "unknown error", success=None, marks=[],
-                     sim_time_s=math.nan, distance_m=math.nan, tacks=0, jibes=0, mean_vmg_mps=math.nan,
-                     wall_time_s=0.0, track={c: [] for c in TRACK_COLUMNS})
+                     sim_time_s=math.nan, distance_m=math.nan, tacks=0, commanded_tacks=0, jibes=0,
+                     maneuver_frac=math.nan, mean_stw_mps=math.nan, mean_vmg_mps=math.nan, wall_time_s=0.0,
+                     track={c: [] for c in TRACK_COLUMNS})
 
 
 def _num(summary: Mapping[str, Any], key: str) -> float:
@@ -119,20 +127,32 @@ def record_from_result(run_id: str, summary: Mapping[str, Any], success: bool, s
         marks.append((name, float(t) if isinstance(t, (int, float)) else None))
     return RunRecord(run_id=run_id, status="ok", error="", success=success, marks=marks, sim_time_s=sim_time_s,
                      distance_m=_num(summary, "distance_m"), tacks=int(summary.get("tacks") or 0),
+                     commanded_tacks=int(summary.get("commanded_tacks") or 0),
                      jibes=int(summary.get("jibes") or 0), mean_vmg_mps=_num(summary, "mean_vmg_mps"),
-                     wall_time_s=0.0, track={c: [] for c in TRACK_COLUMNS})
+                     maneuver_frac=math.nan, mean_stw_mps=math.nan, wall_time_s=0.0,
+                     track={c: [] for c in TRACK_COLUMNS})
 
 
-def read_track(path: Path, max_points: int = MAX_TRACK_POINTS) -> dict[str, list[float]]:
-    """The :data:`TRACK_COLUMNS` of a trajectory.csv, every k-th row so that at most ``max_points`` remain
-    (the last row is always kept). Empty series when the file is missing."""
+MANEUVER_MODES = frozenset({"tacking", "jibing"})
+
+
+def read_track(path: Path, max_points: int = MAX_TRACK_POINTS) -> tuple[dict[str, list[float]], float, float]:
+    """From a trajectory.csv: the :data:`TRACK_COLUMNS` (every k-th row, so that at most ``max_points``
+    remain; the last row is always kept), the fraction of rows in a :data:`MANEUVER_MODES` mode and the
+    mean ``u_water_mps`` (nan when the column is absent). Empty series and nans when the file is missing."""
     track: dict[str, list[float]] = {c: [] for c in TRACK_COLUMNS}
     if not path.is_file():
-        return track
+        return track, math.nan, math.nan
+    rows, n_maneuver, stw_sum, n_stw = [], 0, 0.0, 0
     with path.open(newline="") as f:
-        rows = [[r[c] for c in TRACK_COLUMNS] for r in csv.DictReader(f)]
+        for r in csv.DictReader(f):
+            rows.append([r[c] for c in TRACK_COLUMNS])
+            n_maneuver += r.get("mode") in MANEUVER_MODES
+            if r.get("u_water_mps") not in (None, "", "nan"):
+                stw_sum += float(r["u_water_mps"])
+                n_stw += 1
     if not rows:
-        return track
+        return track, math.nan, math.nan
     stride = max(1, math.ceil(len(rows) / max_points))
     keep = rows[::stride]
     if (len(rows) - 1) % stride:
@@ -140,4 +160,4 @@ def read_track(path: Path, max_points: int = MAX_TRACK_POINTS) -> dict[str, list
     for row in keep:
         for c, v in zip(TRACK_COLUMNS, row, strict=True):
             track[c].append(float(v))
-    return track
+    return track, n_maneuver / len(rows), stw_sum / n_stw if n_stw else math.nan

@@ -29,6 +29,8 @@ class SettingStats:
     mark_times_s: list[list[float]] = field(default_factory=list)
     """For each mark, the validation times of the runs that reached it, s."""
     tacks: list[float] = field(default_factory=list)
+    commanded_tacks: list[float] = field(default_factory=list)
+    maneuver_frac: list[float] = field(default_factory=list)
     distance_m: list[float] = field(default_factory=list)
     mean_vmg_mps: list[float] = field(default_factory=list)
     failed: list[tuple[str, str]] = field(default_factory=list)
@@ -69,6 +71,8 @@ def summarise(runs: Sequence[RunSpec], records: Mapping[str, RunRecord], n_marks
             if t is not None:
                 st.mark_times_s[i].append(t)
         st.tacks.append(float(rec.get("tacks", 0)))
+        st.commanded_tacks.append(float(rec.get("commanded_tacks", 0)))
+        st.maneuver_frac.append(100.0 * float(rec.get("maneuver_frac", math.nan)))
         st.distance_m.append(float(rec.get("distance_m", math.nan)))
         st.mean_vmg_mps.append(float(rec.get("mean_vmg_mps", math.nan)))
     return [by_index[k] for k in sorted(by_index)]
@@ -97,8 +101,8 @@ def table_markdown(exp: Experiment, stats: Sequence[SettingStats], mark_names: S
     ]
     setting_cols = [exp.label_of(k) for k in exp.keys]
     any_failed = any(st.failed for st in stats)
-    head = [*setting_cols, *(f"{n} (s)" for n in mark_names), "success", "tacks", "distance (m)",
-            "mean VMG (m/s)", *(["failed runs"] if any_failed else [])]
+    head = [*setting_cols, *(f"{n} (s)" for n in mark_names), "success", "tacks (made / commanded)",
+            "time tacking or jibing (%)", "distance (m)", "mean VMG (m/s)", *(["failed runs"] if any_failed else [])]
     lines += ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     for st in stats:
         vals = []
@@ -111,7 +115,8 @@ def table_markdown(exp: Experiment, stats: Sequence[SettingStats], mark_names: S
             *vals,
             *(mark_cell(t, st.n_ok) if st.n_ok else "-" for t in st.mark_times_s),
             f"{st.n_success}/{st.n_ok}" if st.n_ok else "-",
-            fmt_mean_sd(st.tacks),
+            f"{fmt_mean_sd(st.tacks)} / {fmt_mean_sd(st.commanded_tacks)}",
+            fmt_mean_sd(st.maneuver_frac, 0),
             fmt_mean_sd(st.distance_m, 0),
             fmt_mean_sd(st.mean_vmg_mps, 3),
             *([f"{len(st.failed)}/{st.n_runs}"] if any_failed else []),
