@@ -31,6 +31,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "sail_bringup.cli.sweep",
     "sail_bringup.cli.open_loop",
     "sail_bringup.cli.mcu",
+    "sail_bringup.cli.nmea",
 )
 """Module paths of the subcommands, in the order ``--help`` lists them."""
 
