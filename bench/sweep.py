@@ -4,7 +4,9 @@
 
 Runs the in-process engine through :func:`sail_bringup.sweep.run_sweep` twice into a temporary folder
 (no per-run plots, no sweep plots, so it times the runs themselves), checks that both give the same
-results.csv, and prints both wall times and their ratio. Prints figures; asserts nothing about time.
+results.csv, and prints both wall times and their ratio, with the CPU time used and the load average
+(on a shared machine a wall-time ratio only means something when the load is low). Prints figures;
+asserts nothing about time.
 """
 
 from __future__ import annotations
@@ -19,12 +21,20 @@ from pathlib import Path
 from sail_bringup.sweep import SweepOptions, load_experiment, parse_seeds, run_sweep, with_seeds
 
 
+def _cpu_s() -> float:
+    """CPU seconds of this process and its reaped children (the pool's workers once it has shut down)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--experiment", default="compass_period", help="experiment preset or file")
     p.add_argument("--seeds", default="1-8", help="seeds (default 1-8: 5 settings x 8 seeds = 40 runs)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--jobs", type=int, nargs="+", default=[1, 2], help="job counts to time (default 1 2)")
+    p.add_argument("--no-warmup", action="store_true",
+                   help="skip the untimed 10 s run that imports and JIT-compiles the engine in this process first")
     args = p.parse_args(argv)
     exp = with_seeds(load_experiment(args.experiment), parse_seeds(args.seeds))
     print(f"{exp.name}: {exp.n_runs} runs ({len(exp.settings)} settings x {len(exp.seeds)} seeds), "
@@ -32,16 +42,22 @@ def main(argv: list[str] | None = None) -> int:
     walls: dict[int, float] = {}
     texts: dict[int, bytes] = {}
     with tempfile.TemporaryDirectory(prefix="sailbot-bench-sweep-") as tmp:
+        if not args.no_warmup:  # so that --jobs 1 is not charged for the imports and numba compilation
+            warm = with_seeds(exp, exp.seeds[:1])
+            run_sweep(warm, Path(tmp) / "warmup", SweepOptions(jobs=1, overrides=[*args.overrides, "duration_s=10"],
+                                                               plots=False, progress=False))
         for jobs in args.jobs:
-            t0 = time.perf_counter()
+            c0, l0, t0 = _cpu_s(), os.getloadavg()[0], time.perf_counter()
             res = run_sweep(exp, Path(tmp) / f"j{jobs}", SweepOptions(jobs=jobs, overrides=args.overrides,
                                                                        plots=False, progress=True))
             walls[jobs] = time.perf_counter() - t0
+            cpu = _cpu_s() - c0
             texts[jobs] = res.files["results"].read_bytes()
             sim = sum(r.get("sim_time_s", 0.0) or 0.0 for r in res.records.values() if r.get("status") == "ok")
             print(f"--jobs {jobs}: {walls[jobs]:.1f} s wall for {len(res.runs)} runs ({res.n_failed} failed), "
                   f"{walls[jobs] / len(res.runs):.2f} s/run, {sim:.0f} s simulated "
-                  f"({sim / walls[jobs]:.0f}x real time overall)", flush=True)
+                  f"({sim / walls[jobs]:.0f}x real time overall); CPU {cpu:.1f} s (this process and its workers), "
+                  f"CPU/wall {cpu / walls[jobs]:.2f}; load average {l0:.2f} -> {os.getloadavg()[0]:.2f}", flush=True)
     ref = args.jobs[0]
     for jobs in args.jobs[1:]:
         ratio = walls[jobs] / walls[ref]
