@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from sail_sim import kernel_cache
-from sail_sim.model import NF, NX, P_HEEL, P_RMAX, P_RRATE, P_SMAX, deriv_one, wave_depth_factors
+from sail_sim.model import NF, NX, P_HEEL, P_RMAX, P_RRATE, P_SMAX, controls, deriv_one, wave_depth_factors
 
 kernel_cache.ensure_fresh()
 
@@ -57,12 +57,13 @@ def _rk4_one(x: np.ndarray, w: np.ndarray, dr: float, sh: float, we: float, wn: 
     k = w[NX:2 * NX]
     xt = w[4 * NX:5 * NX]
     fbuf = w[5 * NX:]
+    cr, sr, sl, cs, ss = controls(dr, sh, P)
     for j in range(NX):
         xt[j] = x[j]
         acc[j] = 0.0
     for stage in range(4):
         ts = t if stage == 0 else (t + dt if stage == 3 else t + 0.5 * dt)
-        deriv_one(xt, dr, sh, we, wn, ce, cn, wave, wdf, ts, P, fbuf, k)
+        deriv_one(xt, cr, sr, sl, cs, ss, we, wn, ce, cn, wave, wdf, ts, P, fbuf, k)
         weight = 1.0 if (stage == 0 or stage == 3) else 2.0
         h = 0.5 * dt if stage < 2 else dt
         for j in range(NX):
@@ -71,8 +72,9 @@ def _rk4_one(x: np.ndarray, w: np.ndarray, dr: float, sh: float, we: float, wn: 
                 xt[j] = x[j] + h * k[j]
     for j in range(NX):
         x[j] = x[j] + dt / 6.0 * acc[j]
-    x[2] = (x[2] + math.pi) % (2.0 * math.pi) - math.pi
-    if heel_on:
+    if x[2] >= math.pi or x[2] < -math.pi:
+        x[2] = (x[2] + math.pi) % (2.0 * math.pi) - math.pi
+    if heel_on and (x[6] >= math.pi or x[6] < -math.pi):
         x[6] = (x[6] + math.pi) % (2.0 * math.pi) - math.pi
 
 

@@ -188,15 +188,25 @@ def _hull(P: np.ndarray, u: float, v: float, r: float, heel: float, p: float, c0
 
 
 @njit(cache=True, inline="always")
+def controls(rudder: float, sheet: float, P: np.ndarray) -> tuple[float, float, float, float, float]:
+    """``(cos, sin)`` of the rudder angle, the sheet limit saturated to ``[0, sheet_max]`` and its ``(cos, sin)``."""
+    sl = min(max(sheet, 0.0), P[P_SMAX])
+    return math.cos(rudder), math.sin(rudder), sl, math.cos(sl), math.sin(sl)
+
+
+@njit(cache=True, inline="always")
 def forces_one(
     east: float, north: float, yaw: float, u: float, v: float, r: float, heel: float, p: float,
-    rudder: float, sheet: float, wind_e: float, wind_n: float, cur_e: float, cur_n: float,
+    cos_r: float, sin_r: float, sheet_lim: float, cos_s: float, sin_s: float,
+    wind_e: float, wind_n: float, cur_e: float, cur_n: float,
     wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray, full: bool, out: np.ndarray,
 ) -> None:
     """All forces and moments on one boat (body FLU, N and N m) into ``out``.
 
-    ``out[0:4]`` always receives the totals ``(X, Y, N, K)``; with ``full`` the whole
-    breakdown of :data:`FORCE_NAMES` is written. ``wdf`` is :func:`wave_depth_factors`.
+    The controls come as :func:`controls` gives them (trigonometry done once per
+    step). ``out[0:4]`` always receives the totals ``(X, Y, N, K)``; with ``full``
+    the whole breakdown of :data:`FORCE_NAMES` is written. ``wdf`` is
+    :func:`wave_depth_factors`.
     """
     cy = math.cos(yaw)
     sy = math.sin(yaw)
@@ -212,15 +222,13 @@ def forces_one(
     zs = P[o + F_ARM]
     ax = wx - (ug + r * zs * s)
     an = c * (wy - vg - r * P[o + F_X]) + p * zs
-    sheet_lim = min(max(sheet, 0.0), P[P_SMAX])
     sp = math.sqrt(ax * ax + an * an)
-    cl = math.cos(sheet_lim)
-    luff = sp > 0.0 and -ax >= sp * cl  # the free boom angle is inside the sheet limit
+    luff = sp > 0.0 and -ax >= sp * cos_s  # the free boom angle is inside the sheet limit
     if luff:
         cb, sb = -ax / sp, an / sp  # the chord lies along the flow
     else:
-        cb = cl
-        sb = math.sin(sheet_lim) if an >= 0.0 else -math.sin(sheet_lim)
+        cb = cos_s
+        sb = sin_s if an >= 0.0 else -sin_s
     sX, sY, sN, sK, salpha = _foil(P, o, ax, an, cb, sb, P[P_RHOA], c, s, zs)
     # --- waves: phase at the CM and its gradient along the body axis
     ph0 = 0.0
@@ -236,7 +244,7 @@ def forces_one(
         dby = -sy * wave[3] + cy * wave[4]
     # --- keel and rudder
     kX, kY, kN, kK, kalpha = _fin(P, P_KEEL, 1.0, 0.0, c, s, u, v, r, p, ph0, kx, amp_om * wdf[0], dbx, dby)
-    rX, rY, rN, rK, ralpha = _fin(P, P_RUDDER, math.cos(rudder), math.sin(rudder), c, s, u, v, r, p, ph0, kx,
+    rX, rY, rN, rK, ralpha = _fin(P, P_RUDDER, cos_r, sin_r, c, s, u, v, r, p, ph0, kx,
                                   amp_om * wdf[1], dbx, dby)
     # --- hull and waves
     c0 = math.cos(ph0) if wave[0] != 0.0 else 1.0
@@ -262,11 +270,14 @@ def forces_one(
 
 
 @njit(cache=True, inline="always")
-def deriv_one(x: np.ndarray, rudder: float, sheet: float, wind_e: float, wind_n: float, cur_e: float,
-              cur_n: float, wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray, fbuf: np.ndarray,
-              dx: np.ndarray) -> None:
-    """State derivative of one boat into ``dx`` (layout :data:`STATE_NAMES`); ``fbuf`` is scratch (>= 4,)."""
-    forces_one(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], rudder, sheet,
+def deriv_one(x: np.ndarray, cos_r: float, sin_r: float, sheet_lim: float, cos_s: float, sin_s: float,
+              wind_e: float, wind_n: float, cur_e: float, cur_n: float, wave: np.ndarray, wdf: np.ndarray,
+              t: float, P: np.ndarray, fbuf: np.ndarray, dx: np.ndarray) -> None:
+    """State derivative of one boat into ``dx`` (layout :data:`STATE_NAMES`); ``fbuf`` is scratch (>= 4,).
+
+    The controls are :func:`controls` of the rudder angle and sheet limit.
+    """
+    forces_one(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], cos_r, sin_r, sheet_lim, cos_s, sin_s,
                wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, False, fbuf)
     u = x[IU]
     v = x[IV]
@@ -296,7 +307,8 @@ def batch_derivatives(state: np.ndarray, rudder: np.ndarray, sheet: np.ndarray, 
     fbuf = np.empty(NF)
     wdf = wave_depth_factors(wave, P)
     for i in range(state.shape[0]):
-        deriv_one(state[i], rudder[i], sheet[i], wind[i, 0], wind[i, 1], current[i, 0], current[i, 1],
+        cr, sr, sl, cs, ss = controls(rudder[i], sheet[i], P)
+        deriv_one(state[i], cr, sr, sl, cs, ss, wind[i, 0], wind[i, 1], current[i, 0], current[i, 1],
                   wave, wdf, t, P, fbuf, out[i])
 
 
@@ -307,5 +319,6 @@ def batch_forces(state: np.ndarray, rudder: np.ndarray, sheet: np.ndarray, wind:
     wdf = wave_depth_factors(wave, P)
     for i in range(state.shape[0]):
         x = state[i]
-        forces_one(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], rudder[i], sheet[i],
+        cr, sr, sl, cs, ss = controls(rudder[i], sheet[i], P)
+        forces_one(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], cr, sr, sl, cs, ss,
                    wind[i, 0], wind[i, 1], current[i, 0], current[i, 1], wave, wdf, t, P, True, out[i])
