@@ -28,6 +28,19 @@ def _plt():
     return plt
 
 
+def _save(fig, path: Path) -> None:
+    """Save as a 256-colour optimised PNG (a third of the size of matplotlib's RGBA file, same look)."""
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    buf.seek(0)
+    with Image.open(buf) as im:
+        im.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(path, optimize=True)
+
+
 def _groups(runs: Sequence[RunSpec], records: Mapping[str, RunRecord]) -> list[tuple[str, list[RunRecord]]]:
     """(setting label, its completed records with a track), in grid order."""
     out: dict[int, tuple[str, list[RunRecord]]] = {}
@@ -77,7 +90,7 @@ def plot_trajectories(path: Path, runs: Sequence[RunSpec], records: Mapping[str,
         ax.set_ylabel("north (m)", fontsize=8)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path)
+    _save(fig, path)
     plt.close(fig)
 
 
@@ -133,5 +146,5 @@ def plot_vmg(path: Path, runs: Sequence[RunSpec], records: Mapping[str, RunRecor
     ax.grid(True, alpha=0.3)
     ax.legend(loc="lower left", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path)
+    _save(fig, path)
     plt.close(fig)
