@@ -7,7 +7,7 @@
   ``Simulator.step`` and through the bare RK4 kernel.
 
 Usage: ``.venv/bin/python bench/physics.py [--boats 1000] [--seconds 3]``. The machine
-is shared: run it when idle, and read the figures as indications.
+is shared: the CPU-time figures are less sensitive to other load than the wall-clock ones.
 """
 
 from __future__ import annotations
@@ -45,22 +45,22 @@ def startup_s(cache_dir: str | None) -> float:
     return float(res.stdout.strip().splitlines()[-1])
 
 
-def time_steps(sim: object, n_boats: int, seconds: float) -> float:
-    """Seconds per Simulator.step, measured over about ``seconds``."""
+def time_steps(sim: object, n_boats: int, seconds: float) -> tuple[float, float]:
+    """(wall, CPU) seconds per Simulator.step, measured over about ``seconds`` of wall time."""
     rng = np.random.default_rng(0)
     rudder = rng.uniform(-0.1, 0.1, n_boats) if n_boats > 1 else 0.05
     sheet = rng.uniform(0.3, 1.2, n_boats) if n_boats > 1 else 0.6
     for _ in range(20):
         sim.step(rudder, sheet)  # type: ignore[attr-defined]
     k = 0
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     while True:
         for _ in range(50):
             sim.step(rudder, sheet)  # type: ignore[attr-defined]
         k += 50
         dt = time.perf_counter() - t0
         if dt > seconds:
-            return dt / k
+            return dt / k, (time.process_time() - c0) / k
 
 
 def main() -> int:
@@ -85,18 +85,18 @@ def main() -> int:
     boat = load_boat("first_class_8")
     sim = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=1, dt_s=0.05)
     sim.reset(u_mps=2.0)
-    per = time_steps(sim, 1, args.seconds)
+    per, cpu = time_steps(sim, 1, args.seconds)
     rtf = 0.05 / per
     print(f"  1 boat:     {per * 1e6:7.2f} us/step  -> real-time factor {rtf:9.0f}x   "
-          f"(goal >= 2000x, ratio {rtf / 2000.0:.2f})")
+          f"(goal >= 2000x, ratio {rtf / 2000.0:.2f}); CPU time {cpu * 1e6:.2f} us/step = {0.05 / cpu:.0f}x")
 
     n = args.boats
     sim = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=n, dt_s=0.05)
     sim.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)
-    per = time_steps(sim, n, args.seconds)
+    per, cpu = time_steps(sim, n, args.seconds)
     bs = n / per
     print(f"  {n} boats: {per * 1e3:7.3f} ms/step  -> {bs:10.3g} boat-steps/s (Simulator.step; goal >= 1e6, "
-          f"ratio {bs / GOAL_BOAT_STEPS:.2f})")
+          f"ratio {bs / GOAL_BOAT_STEPS:.2f}); CPU time {n / cpu:.3g} boat-steps/s")
 
     # the bare kernel, environment held: what the physics itself costs
     w, c = sim._env_now()
@@ -107,14 +107,17 @@ def main() -> int:
     cmd_s = np.full(n, 0.6)
     scratch = np.empty((n, SCRATCH))
     rk4_step(st, rud, cmd_r, cmd_s, sh, w, c, sim._wave, 0.0, 0.05, sim.params.P, scratch)
-    k = 0
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < args.seconds:
-        rk4_step(st, rud, cmd_r, cmd_s, sh, w, c, sim._wave, k * 0.05, 0.05, sim.params.P, scratch)
-        k += 1
-    kern = (time.perf_counter() - t0) / k
-    print(f"  {n} boats: {kern * 1e3:7.3f} ms/step  -> {n / kern:10.3g} boat-steps/s (bare RK4 kernel)")
-    print(f"  per boat-step {kern / n * 1e9:.0f} ns = 4 force evaluations of {kern / n / 4 * 1e9:.0f} ns")
+    for label, wave in (("all forces", sim._wave), ("calm water", np.zeros_like(sim._wave))):
+        k = 0
+        t0, c0 = time.perf_counter(), time.process_time()
+        while time.perf_counter() - t0 < args.seconds:
+            rk4_step(st, rud, cmd_r, cmd_s, sh, w, c, wave, k * 0.05, 0.05, sim.params.P, scratch)
+            k += 1
+        kern = (time.perf_counter() - t0) / k
+        kcpu = (time.process_time() - c0) / k
+        print(f"  {n} boats: {kern * 1e3:7.3f} ms/step  -> {n / kern:10.3g} boat-steps/s (bare RK4 kernel, "
+              f"{label}); CPU time {n / kcpu:.3g} boat-steps/s")
+    print(f"  per boat-step (calm, CPU) {kcpu / n * 1e9:.0f} ns = 4 force evaluations of {kcpu / n / 4 * 1e9:.0f} ns")
     print(f"  load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     return 0
 
