@@ -35,7 +35,7 @@ test: setup lint
 	$(VENV)/bin/pytest -n $(JOBS) $(PYTEST_ARGS)
 
 run: setup
-	$(VENV)/bin/sailbot run config/missions/default.yaml --engine inprocess --out bags/default
+	$(VENV)/bin/sailbot run config/missions/default.yaml --engine graph --out bags/default-$$(date +%Y%m%d-%H%M%S) --rtf 10
 
 doctor: setup
 	$(VENV)/bin/sailbot doctor

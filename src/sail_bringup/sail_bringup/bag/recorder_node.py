@@ -19,6 +19,7 @@ import sys
 import time
 from collections.abc import Sequence
 
+from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
@@ -80,10 +81,13 @@ class BagRecorder(Node):
         self._clock = self.get_clock()
         self._started = time.monotonic()
         self._closed = False
-        self.create_timer(options.poll_period_s, self._discover)
-        self.create_timer(max(0.05, min(options.writer.flush_period_s, 1.0) / 2), self._tick)
+        # Housekeeping runs on the steady wall clock: under use_sim_time a paused simulator stops ROS time,
+        # and discovery and flushing must go on regardless. Message stamps still use the node clock.
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(options.poll_period_s, self._discover, clock=wall)
+        self.create_timer(max(0.05, min(options.writer.flush_period_s, 1.0) / 2), self._tick, clock=wall)
         if options.status_period_s:
-            self.create_timer(options.status_period_s, self._status)
+            self.create_timer(options.status_period_s, self._status, clock=wall)
         what = "all topics" if options.selection.everything else "selected topics"
         self.get_logger().info(f"recording {what} to {options.output}")
         self._discover()

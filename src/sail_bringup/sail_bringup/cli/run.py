@@ -39,6 +39,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--full-duration", action="store_true",
                         help="sail on until the mission duration even after the last mark")
+    graph = parser.add_argument_group("graph engine (separate node processes over DDS)")
+    graph.add_argument("--rtf", metavar="X", type=float, default=50.0,
+                       help="real-time factor: simulated seconds per wall second (default 50)")
+    rec = graph.add_mutually_exclusive_group()
+    rec.add_argument("--record", metavar="DIR", type=Path, default=None,
+                     help="bag folder (default: <out>/bag)")
+    rec.add_argument("--no-record", action="store_true", help="do not record a bag")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -50,11 +57,14 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--trajectory-period {args.trajectory_period!r} must be > 0 s")
     if args.seed is not None and args.seed < 0:
         raise UsageError(f"--seed {args.seed!r} must be >= 0")
+    if not (0.01 <= args.rtf <= 10000.0):
+        raise UsageError(f"--rtf {args.rtf!r} is out of range; allowed: 0.01 to 10000")
     mission = load_mission(args.mission, args.overrides, pilot=args.pilot, seed=args.seed)
     out = args.out if args.out is not None else Path("bags") / mission.name
     engine = get_engine(args.engine)
     options = RunOptions(progress=not args.no_progress, trajectory_period_s=args.trajectory_period,
-                         plots=not args.no_plots, stop_when_done=not args.full_duration)
+                         plots=not args.no_plots, stop_when_done=not args.full_duration,
+                         real_time_factor=args.rtf, record=not args.no_record, bag_dir=args.record)
     result = engine(mission, out, options)
     s = result.summary
     marks = ", ".join(
@@ -70,6 +80,9 @@ def run(args: argparse.Namespace) -> int:
         f"outputs in {out}",
         file=sys.stdout,
     )
+    for name, path in result.files.items():
+        if name in ("bag", "params", "summary") or path.suffix == ".png":
+            print(f"  {name}: {path}")
     if args.require_success and not result.success:
         return EXIT_MISSION_FAILED
     return 0

@@ -17,11 +17,12 @@ from typing import Any
 from sail_bringup.errors import UsageError
 
 ENGINES: dict[str, str | Callable[..., Any]] = {
+    "graph": "sail_bringup.graph.run:run_graph",
     "inprocess": "sail_bringup.engine.inprocess:run_inprocess",
 }
 """Engine name -> ``"module:function"`` or the callable itself."""
 
-DEFAULT_ENGINE = "inprocess"
+DEFAULT_ENGINE = "graph"
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,12 @@ class RunOptions:
     """Write track.png and vmg.png."""
     stop_when_done: bool = True
     """Stop the run as soon as the last mark is validated (else sail on to the mission duration)."""
+    real_time_factor: float = 50.0
+    """Graph engine: simulated seconds per wall second (the in-process engine runs as fast as it can)."""
+    record: bool = True
+    """Graph engine: record a bag of every topic."""
+    bag_dir: Path | None = None
+    """Graph engine: where the bag goes (default: ``<out>/bag``)."""
 
 
 @dataclass

@@ -1,0 +1,125 @@
+"""The launcher's eye on a running graph: an in-process rclpy node that watches the mission.
+
+It follows ``/clock`` (simulated time), ``/pilot/mode``, ``/pilot/status``
+(validation times, tacks and jibes as guidance_node reports them) and the
+ground truth ``/sim/odom`` + ``/sim/true_wind`` (distance sailed, VMG, speed,
+tacks and jibes from the physics, with the in-process engine's
+:class:`~sail_bringup.engine.metrics.RunMetrics`). It also checks that the graph
+is connected and unpauses the simulator.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from sail_bringup.engine.metrics import RunMetrics, vmg_towards
+from sail_bringup.errors import BringupError
+from sail_msgs_py import msgconv, topics
+from sail_msgs_py.frames import rpy_from_quaternion, wrap_pi
+from sail_msgs_py.rosutil import Probe
+
+TRAJECTORY_PERIOD_S = 1.0
+
+
+class GraphMonitor:
+    """See the module docstring. Create inside a :func:`sail_msgs_py.rosutil.ros_session`."""
+
+    def __init__(self, marks: Sequence[tuple[float, float]], namespace: str = "") -> None:
+        self.probe = Probe("sailbot_run_monitor")
+        self.ns = namespace.strip("/")
+        self.marks = list(marks)
+        self.sim_time_s = 0.0
+        self.mode = "init"
+        self.status: dict[str, str] = {}
+        self.validated: list[float | None] = [None] * len(marks)
+        self.metrics = RunMetrics()
+        self.true_wind: tuple[float, float] = (0.0, 0.0)
+        self._next_row_s = 0.0
+        node = self.probe.node
+        sub = self._subscribe
+        sub(topics.CLOCK, lambda m: setattr(self, "sim_time_s", msgconv.stamp_to_s(m.clock)))
+        sub(topics.PILOT_MODE, lambda m: setattr(self, "mode", str(m.data)))
+        sub(topics.PILOT_STATUS, self._on_status)
+        sub(topics.SIM_TRUE_WIND, lambda m: setattr(self, "true_wind", (m.vector.x, m.vector.y)))
+        sub(topics.SIM_ODOM, self._on_odom)
+        self.node = node
+
+    def name(self, topic: topics.Topic) -> str:
+        return f"/{self.ns}{topic.name}" if self.ns else topic.name
+
+    def _subscribe(self, topic: topics.Topic, cb: Any) -> None:
+        self.probe.node.create_subscription(topic.msg_class(), self.name(topic), cb, topic.qos.to_rclpy())
+
+    def _on_status(self, msg: Any) -> None:
+        for st in msg.status:
+            if st.name != "guidance":
+                continue
+            self.status = {kv.key: kv.value for kv in st.values}
+            for i in range(len(self.validated)):
+                v = self.status.get(f"wp{i + 1}_validated_s")
+                if v is not None:
+                    self.validated[i] = float(v)
+
+    def _on_odom(self, msg: Any) -> None:
+        t = msgconv.stamp_to_s(msg.header.stamp)
+        if t + 1e-9 < self._next_row_s:
+            return
+        self._next_row_s = t + TRAJECTORY_PERIOD_S
+        p, o, tw = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist
+        yaw = rpy_from_quaternion(o.x, o.y, o.z, o.w)[2]
+        ve = math.cos(yaw) * tw.linear.x - math.sin(yaw) * tw.linear.y
+        vn = math.sin(yaw) * tw.linear.x + math.cos(yaw) * tw.linear.y
+        active = self.active_index
+        vmg = None
+        if active is not None:
+            vmg = vmg_towards(p.x, p.y, ve, vn, *self.marks[active])[1]
+        twa = wrap_pi(math.atan2(-self.true_wind[1], -self.true_wind[0]) - yaw)
+        self.metrics.update(t, p.x, p.y, math.hypot(ve, vn), vmg, twa)
+
+    @property
+    def active_index(self) -> int | None:
+        for i, v in enumerate(self.validated):
+            if v is None:
+                return i
+        return None
+
+    @property
+    def done(self) -> bool:
+        return self.mode == "done" or (bool(self.marks) and self.active_index is None)
+
+    def spin(self, duration_s: float) -> None:
+        self.probe.spin_for(duration_s)
+
+    # -- start-up -----------------------------------------------------------------------------------------
+    def wait_connected(self, expect: Sequence[tuple[topics.Topic, Sequence[str], Sequence[str]]],
+                       timeout_s: float) -> None:
+        """Wait until each topic has the named publisher and subscriber nodes; raise naming what is missing."""
+        def missing() -> list[str]:
+            out = []
+            node = self.probe.node
+            for topic, pubs, subs in expect:
+                name = self.name(topic)
+                have_p = {i.node_name for i in node.get_publishers_info_by_topic(name)}
+                have_s = {i.node_name for i in node.get_subscriptions_info_by_topic(name)}
+                out += [f"{p} -> {name}" for p in pubs if p not in have_p]
+                out += [f"{name} -> {s}" for s in subs if s not in have_s]
+            return out
+
+        if not self.probe.spin_until(lambda: not missing(), timeout_s, step_s=0.1):
+            raise BringupError(f"graph not connected after {timeout_s:.0f} s; missing: {', '.join(missing())}")
+
+    def set_paused(self, paused: bool, timeout_s: float = 20.0) -> None:
+        from std_srvs.srv import SetBool
+
+        name = f"/{self.ns}{topics.SIM_PAUSE_SERVICE}" if self.ns else topics.SIM_PAUSE_SERVICE
+        cli = self.probe.node.create_client(SetBool, name)
+        if not self.probe.spin_until(cli.service_is_ready, timeout_s):
+            raise BringupError(f"service {name} not available after {timeout_s:.0f} s")
+        fut = cli.call_async(SetBool.Request(data=paused))
+        if not self.probe.spin_until(fut.done, timeout_s) or not fut.result().success:
+            raise BringupError(f"service {name} did not {'pause' if paused else 'start'} the simulator")
+
+    def close(self) -> None:
+        self.probe.close()

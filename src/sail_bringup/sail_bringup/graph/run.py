@@ -1,0 +1,195 @@
+"""``sailbot run --engine graph``: sail a mission through the ROS graph, one process per node.
+
+Steps: validate and resolve the mission (as the in-process engine does), write
+every node's parameter file into the run folder, start the nodes (the bag
+recorder included) with ``use_sim_time``, wait until the graph is connected,
+unpause the simulator, follow the mission with a progress bar, and stop at the
+mission's end or on Ctrl-C: pilot nodes first, then sensors, the simulator,
+and the recorder last so that the bag is finalised with everything in it.
+Then ``summary.json`` and the plots (from the bag, through ``sailbot bag plot``).
+A node that dies stops everything; the error names it and shows its last log lines.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from sail_bringup.engine.outputs import write_summary
+from sail_bringup.engine.registry import RunOptions, RunResult
+from sail_bringup.engine.world import build_world
+from sail_bringup.errors import BringupError
+from sail_bringup.graph.monitor import GraphMonitor
+from sail_bringup.graph.specs import PILOT_NODES, RECORDER, SENSOR_NODES, graph_specs, recorder_spec
+from sail_bringup.launch import GraphLaunch, NodeDiedError, NodeSpec
+from sail_bringup.mission import Mission, Outcome
+from sail_msgs_py import topics
+from sail_msgs_py.rosutil import READY_PATTERN, ros_session
+
+POLL_S = 0.05
+
+
+@dataclass(frozen=True)
+class GraphOptions:
+    """How the graph runs (the mission says what it sails)."""
+
+    real_time_factor: float = 50.0
+    record: bool = True
+    bag_dir: Path | None = None
+    """Where the bag goes (default: ``<out>/bag``)."""
+    startup_timeout_s: float = 90.0
+    extra_nodes: tuple[NodeSpec, ...] = field(default_factory=tuple)
+    """More nodes (the HIL bridge) started with the graph."""
+    pilot_nodes: bool = True
+    """Start the pilot nodes (False when a microcontroller is the pilot)."""
+    wall_timeout_s: float | None = None
+    """Give up (error) when the run takes longer than this in wall time (None: duration / rtf * 3 + 120)."""
+
+
+def _expected_links(record: bool, pilot: bool, extra: tuple[NodeSpec, ...]) -> list[tuple[Any, list[str], list[str]]]:
+    rec = [RECORDER] if record else []
+    sensors = list(SENSOR_NODES.values())
+    links: list[tuple[Any, list[str], list[str]]] = [
+        (topics.SIM_ODOM, ["sim_node"], sensors + rec),
+        (topics.CLOCK, ["sim_node"], []),
+    ]
+    consumers = (["guidance_node", "sail_controller_node"] if pilot else []) + [s.name for s in extra]
+    for t, node in ((topics.GPS_FIX, "gps_node"), (topics.WIND_APPARENT, "wind_vane_node"),
+                    (topics.IMU_DATA, "imu_node"), (topics.SPEED_WATER, "water_speed_node")):
+        links.append((t, [node], rec + (consumers if t is not topics.SPEED_WATER else [])))
+    if pilot:
+        links += [(topics.PILOT_DESIRED_HEADING, ["guidance_node"], ["heading_controller_node", *rec]),
+                  (topics.CMD_RUDDER, ["heading_controller_node"], ["sim_node", *rec]),
+                  (topics.CMD_SAIL, ["sail_controller_node"], ["sim_node", *rec])]
+    return links
+
+
+def _progress(enabled: bool, total_s: float, name: str) -> Any:
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=round(total_s), unit=" sim s", desc=name, file=sys.stderr, leave=False, mininterval=1.0,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} sim s [{elapsed}{postfix}]")
+
+
+def run_graph(mission: Mission, out_dir: str | Path, options: RunOptions | None = None,
+              graph: GraphOptions | None = None) -> RunResult:
+    """Run ``mission`` through the ROS graph; see the module docstring."""
+    options = options or RunOptions()
+    graph = graph or GraphOptions(real_time_factor=options.real_time_factor, record=options.record,
+                                  bag_dir=options.bag_dir)
+    out = Path(out_dir)
+    world = build_world(mission)  # every input checked before anything starts
+    specs = graph_specs(world, out, graph.real_time_factor, pilot_nodes=graph.pilot_nodes)
+    specs += list(graph.extra_nodes)
+    bag_dir = graph.bag_dir or out / "bag"
+    if graph.record:
+        if bag_dir.exists() and any(bag_dir.iterdir()):
+            raise BringupError(f"bag folder {bag_dir} exists and is not empty; choose another --record folder")
+        specs.append(recorder_spec(bag_dir))
+    (out / "mission.yaml").write_text(yaml.safe_dump(dict(mission.raw), sort_keys=False))
+    marks = [(w.east_m, w.north_m) for w in mission.waypoints]
+    launch = GraphLaunch(out, specs, use_sim_time=True)
+    stop_order = [n for n in (*PILOT_NODES, *[s.name for s in graph.extra_nodes], *SENSOR_NODES.values(),
+                              "sim_node", RECORDER)]
+    t_wall0 = time.monotonic()
+    died: NodeDiedError | None = None
+    interrupted = False
+    monitor: GraphMonitor | None = None
+    try:
+        with ros_session([]):
+            monitor = GraphMonitor(marks)
+            try:
+                launch.start()
+                launch.wait_for_logs({s.name: READY_PATTERN for s in specs}, graph.startup_timeout_s)
+                monitor.wait_connected(_expected_links(graph.record, graph.pilot_nodes, graph.extra_nodes),
+                                       graph.startup_timeout_s)
+                monitor.set_paused(False)
+                _follow(monitor, launch, mission, options, graph)
+            except NodeDiedError as exc:
+                died = exc
+            except KeyboardInterrupt:
+                interrupted = True
+            finally:
+                sim_end_s = monitor.sim_time_s
+                codes = launch.stop(order=stop_order)
+                monitor.close()
+    finally:
+        launch.stop()
+    wall = time.monotonic() - t_wall0
+    summary = _summary(world, monitor, sim_end_s, graph, codes, bag_dir, died, interrupted)
+    write_summary(out / "summary.json", summary)
+    files = {"summary": out / "summary.json", "mission": out / "mission.yaml", "params": launch.params_dir()}
+    if graph.record and options.plots and (bag_dir / "metadata.yaml").is_file():
+        from sail_bringup.bag.plot import plot_bag
+
+        for p in plot_bag(bag_dir, out / "plots", origin_latlon=(mission.origin_lat_deg, mission.origin_lon_deg)):
+            files[p.stem] = p
+    if graph.record:
+        files["bag"] = bag_dir
+    if died is not None:
+        raise died
+    if interrupted:
+        raise KeyboardInterrupt
+    return RunResult(out, summary, bool(summary["success"]), wall, sim_end_s, files)
+
+
+def _follow(monitor: GraphMonitor, launch: GraphLaunch, mission: Mission, options: RunOptions,
+            graph: GraphOptions) -> None:
+    limit = graph.wall_timeout_s or mission.duration_s / graph.real_time_factor * 3.0 + 120.0
+    t0 = time.monotonic()
+    bar = _progress(options.progress, mission.duration_s, f"{mission.name} (graph)")
+    shown = 0.0
+    try:
+        while monitor.sim_time_s < mission.duration_s:
+            monitor.spin(POLL_S)
+            launch.check_alive()
+            if monitor.done and options.stop_when_done:
+                break
+            if time.monotonic() - t0 > limit:
+                raise BringupError(f"the graph ran {limit:.0f} s of wall time without reaching the mission's "
+                                   f"end (simulated {monitor.sim_time_s:.0f} of {mission.duration_s:.0f} s)")
+            if bar is not None and monitor.sim_time_s - shown >= 1.0:
+                st = monitor.status
+                step = int(monitor.sim_time_s - shown)
+                bar.update(step)
+                shown += step
+                bar.set_postfix_str(f"mark {int(st.get('active_index', '0')) + 1}/{len(mission.waypoints)} "
+                                    f"{float(st.get('distance_to_mark_m', 'nan')):.0f} m to go, {monitor.mode}")
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _summary(world: Any, monitor: GraphMonitor | None, sim_end_s: float, graph: GraphOptions,
+             codes: dict[str, int | None], bag_dir: Path, died: NodeDiedError | None,
+             interrupted: bool) -> dict[str, Any]:
+    m = world.mission
+    validated = list(monitor.validated) if monitor is not None else [None] * len(m.waypoints)
+    outcome = Outcome(tuple(validated), sim_end_s)
+    mt = monitor.metrics if monitor is not None else None
+    st = monitor.status if monitor is not None else {}
+    return {
+        "mission": m.name, "mission_file": Path(m.source).name, "engine": "graph", "boat": world.boat.name,
+        "pilot": world.pilot.config.strategy if graph.pilot_nodes else "external (HIL)",
+        "periods_s": world.pilot.config.periods.as_dict(), "seed": m.seed, "dt_s": world.sim.dt_s,
+        "real_time_factor": graph.real_time_factor, "duration_s": m.duration_s, "sim_time_s": sim_end_s,
+        "completed": all(v is not None for v in validated) and bool(validated),
+        "success_rule": m.success.rule, "success": m.success.judge(outcome) and died is None and not interrupted,
+        "waypoints": [{"name": w.name, "east_m": w.east_m, "north_m": w.north_m, "radius_m": w.radius_m,
+                       "validated_s": validated[i]} for i, w in enumerate(m.waypoints)],
+        "distance_m": mt.distance_m if mt else None,
+        "tacks": mt.maneuvers.tacks if mt else None, "jibes": mt.maneuvers.jibes if mt else None,
+        "commanded_tacks": int(st["tacks"]) if "tacks" in st else None,
+        "commanded_jibes": int(st["jibes"]) if "jibes" in st else None,
+        "mean_vmg_mps": mt.mean_vmg_mps if mt else None, "max_sog_mps": mt.max_speed_mps if mt else None,
+        "stopped_by": ("node died: " + died.name) if died else ("interrupt" if interrupted else "mission end"),
+        "node_exit_codes": dict(sorted(codes.items())),
+        "bag": bag_dir.name if graph.record else None,
+    }

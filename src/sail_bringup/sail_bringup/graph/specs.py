@@ -1,0 +1,93 @@
+"""Turn a mission into the nodes of a ROS graph: one :class:`~sail_bringup.launch.NodeSpec` each.
+
+The mission is validated and resolved exactly as the in-process engine does it
+(:func:`sail_bringup.engine.world.build_world`), so both engines sail the same
+boat, environment, sensors (same seeds: each emulator node spawns the same
+noise stream as the in-process suite) and pilot configuration. The values are
+written as ROS parameter files into the run folder; the environment goes into
+``environment.yaml`` there. No rclpy import.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from sail_bringup.engine.world import World
+from sail_bringup.graph.registry import NODES
+from sail_bringup.launch import NodeSpec
+from sail_msgs_py.params import validate
+
+PILOT_NODES = ("guidance_node", "sail_controller_node", "heading_controller_node")
+SENSOR_NODES = {"gps": "gps_node", "wind_vane": "wind_vane_node", "imu": "imu_node", "water_speed": "water_speed_node"}
+RECORDER = "bag_recorder"
+
+
+def _sensor_values(cfg: Any, kind: str) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(cfg):
+        v = getattr(cfg, f.name)
+        if kind == "gps" and f.name == "dropouts":
+            v = [float(x) for w in v for x in w] or [0.0]
+        elif kind == "water_speed" and f.name == "restart_speed_mps" and v is None:
+            v = 0.0
+        elif isinstance(v, tuple):
+            v = [float(x) for x in v]
+        out[f.name] = v
+    return out
+
+
+def _spec(name: str, values: dict[str, Any], **kw: Any) -> NodeSpec:
+    info = NODES[name]
+    checked = validate(info.specs(), values, where=name)  # a bad value fails here, before anything starts
+    return NodeSpec(name, info.module, checked, package=info.package, executable=info.name, **kw)
+
+
+def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = True,
+                namespace: str = "") -> list[NodeSpec]:
+    """The simulator, the four sensor emulators and (unless ``pilot_nodes`` is False: HIL) the pilot nodes."""
+    from sail_pilot.nodes.pilot_params import pilot_values
+
+    m = world.mission
+    run_dir.mkdir(parents=True, exist_ok=True)
+    env_file = run_dir / "environment.yaml"
+    env_file.write_text(yaml.safe_dump({"environment": dict(m.environment)}, sort_keys=False))
+    s = m.start
+    sim = {
+        "boat": str(Path(m.boat).resolve()) if Path(m.boat).is_file() else m.boat,
+        "environment_file": str(env_file), "seed": int(m.seed), "dt_s": float(world.sim.dt_s),
+        "real_time_factor": float(rtf), "paused": True,
+        "start_east_m": float(s.east_m), "start_north_m": float(s.north_m),
+        "start_yaw_enu_rad": float(math.remainder(s.yaw_enu_rad, 2 * math.pi)),
+        "start_speed_mps": float(s.speed_mps),
+    }
+    specs = [_spec("sim_node", sim, namespace=namespace)]
+    for kind, node in SENSOR_NODES.items():
+        values = _sensor_values(getattr(world.sensors.config, kind), kind)
+        values["seed"] = int(m.seed)
+        if kind == "gps":
+            values["origin_lat_deg"], values["origin_lon_deg"] = m.origin_lat_deg, m.origin_lon_deg
+        specs.append(_spec(node, values, namespace=namespace))
+    if pilot_nodes:
+        pv = pilot_values(world.pilot.config)
+        polar = str(world.polar_path) if world.polar_path is not None else ""
+        marks = [x for w in m.waypoints for x in (float(w.east_m), float(w.north_m))]
+        guidance = dict(pv, polar=polar, origin_lat_deg=m.origin_lat_deg, origin_lon_deg=m.origin_lon_deg,
+                        geo_model=m.geo_model, waypoints_enu_m=marks,
+                        waypoint_radii_m=[float(w.radius_m) for w in m.waypoints])
+        specs.append(_spec("guidance_node", guidance, namespace=namespace))
+        for name in PILOT_NODES[1:]:
+            known = {p.name for p in NODES[name].specs()}
+            specs.append(_spec(name, {k: v for k, v in dict(pv, polar=polar).items() if k in known},
+                               namespace=namespace))
+    return specs
+
+
+def recorder_spec(bag_dir: Path, namespace: str = "") -> NodeSpec:
+    """The bag recorder, recording every topic (``-a``), finalised last at shutdown."""
+    return NodeSpec(RECORDER, "sail_bringup.bag.recorder_node", {}, package="sail_bringup", executable=RECORDER,
+                    namespace=namespace, extra_args=["-o", str(bag_dir), "-a", "--overwrite"])

@@ -1,0 +1,105 @@
+"""`sailbot run --engine graph`: the ROS graph as separate processes, against the in-process engine.
+
+Real node processes over real DDS (loopback, a domain per test worker). The
+real-time factor is kept modest (10) so that the graph keeps its task periods
+on a loaded 2-core CI machine; ``bench/graph.py`` measures how fast it can go.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from sail_bringup.engine.inprocess import run_inprocess
+from sail_bringup.engine.registry import RunOptions
+from sail_bringup.graph.run import GraphOptions, run_graph
+from sail_bringup.mission import load_mission
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+REPO = Path(__file__).resolve().parents[1]
+SHORT = REPO / "tests" / "data" / "graph_short.yaml"
+SAILBOT = Path(sys.executable).with_name("sailbot")
+RTF = 10.0
+
+
+def node_pids(run_dir: Path) -> list[int]:
+    """Processes whose command line names this run's parameter folder (the graph's nodes)."""
+    res = subprocess.run(["pgrep", "-f", str(run_dir / "params")], capture_output=True, text=True)
+    return [int(p) for p in res.stdout.split()]
+
+
+def test_graph_and_inprocess_validate_the_marks_at_the_same_times(tmp_path: Path) -> None:
+    mission = load_mission(SHORT)
+    ref = run_inprocess(mission, tmp_path / "inprocess", RunOptions(progress=False, plots=False))
+    got = run_graph(mission, tmp_path / "graph", RunOptions(progress=False),
+                    GraphOptions(real_time_factor=RTF))
+    t_ref = [w["validated_s"] for w in ref.summary["waypoints"]]
+    t_graph = [w["validated_s"] for w in got.summary["waypoints"]]
+    assert all(t is not None for t in t_ref), f"in-process run missed a mark: {t_ref}"
+    assert all(t is not None for t in t_graph), f"graph run missed a mark: {t_graph} (in-process {t_ref})"
+    for a, b in zip(t_ref, t_graph, strict=True):
+        assert abs(b - a) / a < 0.05, f"validation times differ by more than 5 %: in-process {t_ref}, graph {t_graph}"
+    assert got.success and got.summary["engine"] == "graph"
+    assert all(code == 0 for code in got.summary["node_exit_codes"].values()), got.summary["node_exit_codes"]
+    # the bag holds the run, and the plots were drawn from it
+    assert (got.files["bag"] / "metadata.yaml").is_file()
+    assert (tmp_path / "graph" / "plots" / "track.png").is_file()
+    assert (tmp_path / "graph" / "params" / "sim_node.yaml").is_file()
+    assert node_pids(tmp_path / "graph") == []
+
+
+def start_run(out: Path) -> subprocess.Popen[str]:
+    return subprocess.Popen([str(SAILBOT), "run", str(SHORT), "--engine", "graph", "--out", str(out),
+                             "--rtf", str(RTF), "--no-progress"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=os.environ.copy(),
+                            start_new_session=True)
+
+
+def wait_running(out: Path, proc: subprocess.Popen[str], timeout_s: float = 90.0) -> None:
+    log = out / "logs" / "sim_node.log"
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if log.is_file() and "running at t" in log.read_text():
+            return
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.2)
+    raise AssertionError(f"the simulator was never unpaused; {log} says: {log.read_text() if log.exists() else ''}")
+
+
+def test_ctrl_c_leaves_a_readable_bag_and_no_process(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    proc = start_run(out)
+    wait_running(out, proc)
+    time.sleep(3.0)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert node_pids(out) == []
+    info = subprocess.run([str(SAILBOT), "bag", "info", str(out / "bag")], capture_output=True, text=True, timeout=60)
+    assert info.returncode == 0, info.stderr
+    assert "/sim/odom" in info.stdout
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["stopped_by"] == "interrupt"
+
+
+def test_a_dead_node_stops_the_run_and_is_named(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    proc = start_run(out)
+    wait_running(out, proc)
+    victims = subprocess.run(["pgrep", "-f", str(out / "params" / "gps_node.yaml")], capture_output=True,
+                             text=True).stdout.split()
+    assert victims, "gps_node not found"
+    for pid in victims:
+        os.kill(int(pid), signal.SIGKILL)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode != 0
+    assert "node 'gps_node' exited with code -9" in err
+    assert node_pids(out) == []
+    assert (out / "bag" / "metadata.yaml").is_file(), "the bag must still be finalised"
