@@ -26,7 +26,7 @@ from sail_msgs_py.params import ParamSpec, declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.errors import PilotConfigError
 from sail_pilot.events import ManeuverStarted, WaypointValidated
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s
+from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s, task_report
 from sail_pilot.nodes.pilot_params import pilot_config, pilot_specs
 from sail_pilot.pilot import Pilot
 from sail_pilot.waypoints import Mark, Origin
@@ -142,6 +142,7 @@ class GuidanceNode(Node):
             "distance_to_mark_m": st.distance_to_mark_m, "east_m": st.east_m, "north_m": st.north_m,
             "tws_mps": st.tws_mps, "twa_rad": st.twa_rad, "tacks": self.tacks, "jibes": self.jibes,
             "sheet_source": st.sheet_source,
+            "watchdog_overruns": sum(t.overruns for t in self.pilot.scheduler.tasks),
         }
         for i, ts in self.validated:
             kv[f"wp{i + 1}_validated_s"] = ts
@@ -154,6 +155,9 @@ class GuidanceNode(Node):
         self.pub_status.publish(arr)
         if self.last_mode:
             self.pub_mode.publish(String(data=self.last_mode))  # re-sent so late joiners see it
+
+    def close(self) -> None:
+        print(f"{self.get_name()}: {task_report(self.pilot.scheduler)}", flush=True)
 
 
 def main(args: list[str] | None = None) -> None:

@@ -21,7 +21,7 @@ from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.config import HeadingControllerConfig, TaskPeriods
 from sail_pilot.heading_controller import HeadingController
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, now_s
+from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, now_s, task_report
 from sail_pilot.nodes.pilot_params import specs_from_validated
 from sail_pilot.scheduler import TaskScheduler
 from sail_pilot.validation import from_mapping
@@ -70,6 +70,9 @@ class HeadingControllerNode(Node):
             speed = fix.sog_mps * math.cos(fix.cog_enu_rad - yaw) if fix is not None else None
             self.rudder_rad = self.pid.update(t_s, yaw, desired, speed, self.yaw_rate_radps)
         self.pub.publish(float_msg(self.rudder_rad))
+
+    def close(self) -> None:
+        print(f"{self.get_name()}: {task_report(self.scheduler)}", flush=True)
 
 
 def main(args: list[str] | None = None) -> None:

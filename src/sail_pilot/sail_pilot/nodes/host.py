@@ -95,3 +95,10 @@ def float_msg(value: float) -> Any:
     from std_msgs.msg import Float64
 
     return Float64(data=float(value) if math.isfinite(value) else 0.0)
+
+
+def task_report(scheduler: Any) -> str:
+    """One line of task statistics (runs and watchdog overruns per task), logged when a node stops."""
+    parts = [f"{t.name} {t.runs} runs/{t.overruns} overruns" for t in scheduler.tasks]
+    total = sum(t.overruns for t in scheduler.tasks)
+    return f"task statistics: {total} overruns in all; " + ", ".join(parts)

@@ -20,7 +20,7 @@ from sail_msgs_py import topics
 from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.config import SailControllerConfig, TaskPeriods, WindEstimatorConfig
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s
+from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s, task_report
 from sail_pilot.nodes.pilot_params import specs_from_validated
 from sail_pilot.sail_controller import SailController
 from sail_pilot.scheduler import TaskScheduler
@@ -90,6 +90,9 @@ class SailControllerNode(Node):
             desired_twa = w.twa_rad(self.desired_yaw_enu_rad) if self.desired_yaw_enu_rad is not None else None
             self.sheet_rad = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad, desired_twa).sheet_rad
         self.pub.publish(float_msg(self.sheet_rad))
+
+    def close(self) -> None:
+        print(f"{self.get_name()}: {task_report(self.scheduler)}", flush=True)
 
 
 def main(args: list[str] | None = None) -> None:

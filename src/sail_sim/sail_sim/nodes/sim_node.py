@@ -154,6 +154,10 @@ class SimNode(Node):
         self.pub_joints.publish(js)
         self._next_pub_s = t + float(self.values["publish_period_s"])
 
+    def close(self) -> None:
+        print(f"sim_node: {self.steps} steps, t = {self.sim.t_s:.2f} s, {self.overruns} overruns "
+              f"at real-time factor {self.rtf:g}", flush=True)
+
 
 def main(args: list[str] | None = None) -> None:
     sys.exit(spin_node(SimNode, args))
