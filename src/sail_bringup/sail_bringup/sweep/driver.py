@@ -133,8 +133,22 @@ def run_sweep(exp: Experiment, out_dir: Path, options: SweepOptions | None = Non
     return SweepResult(out_dir, runs, records, stats, wall, files)
 
 
+def code_version() -> str:
+    """``git describe --always --dirty`` of the sailbot checkout these modules run from, else ``unknown``
+    (written to experiment.yaml, so that a result can be traced to the code that made it)."""
+    import subprocess
+
+    try:
+        out = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=Path(__file__).resolve().parent,
+                             capture_output=True, text=True, timeout=10, check=True)
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return out.stdout.strip() or "unknown"
+
+
 def _write_experiment(path: Path, exp: Experiment, runs: Sequence[RunSpec], options: SweepOptions) -> None:
     doc = {
+        "code_version": code_version(),
         "name": exp.name,
         "description": exp.description,
         "base_mission": Path(exp.base_mission).name,
