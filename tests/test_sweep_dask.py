@@ -61,3 +61,18 @@ def test_dask_needs_a_reachable_scheduler(tmp_path: Path, capsys, monkeypatch) -
                         "seeds: [1]\n")
     assert main(["sweep", str(exp_file), "--out", str(tmp_path / "y"), "--executor", "dask"]) == 2
     assert "sailbot sweep: error: --executor dask needs --scheduler ADDR" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not (REPO / "config" / "missions" / "default.yaml").is_file(), reason="no default mission")
+def test_dask_runs_the_real_engine(cluster, tmp_path: Path) -> None:
+    exp = experiment_from_dict({"name": "real", "base_mission": "default", "set": {"duration_s": 60},
+                                "grid": {"pilot.periods.compass_s": [0.5, 4.0]}, "seeds": [1, 2]}, "real.yaml")
+    d = run_sweep(exp, tmp_path / "dask", SweepOptions(executor="dask", scheduler=cluster.scheduler_address,
+                                                       progress=False, plots=False))
+    loc = run_sweep(exp, tmp_path / "local", SweepOptions(jobs=1, progress=False, plots=False))
+    assert d.n_failed == 0 and len(d.records) == 4
+    assert d.files["results"].read_bytes() == loc.files["results"].read_bytes()
+    for rec in d.records.values():
+        assert rec["sim_time_s"] == pytest.approx(60.0) and rec["distance_m"] > 30.0
+        assert len(rec["track"]["t_s"]) == 61  # one trajectory row per simulated second, back over the wire
