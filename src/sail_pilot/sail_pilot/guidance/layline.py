@@ -3,9 +3,11 @@
 It re-plans on every fast tick (the rudder task), not only at the course task.
 Angles are true wind angles of headings (``twa = wrap_pi(wind_from - yaw)``,
 + = port tack); ``beat`` and ``run`` are the polar's best upwind and downwind
-VMG angles at the current wind speed (fallback 45 and 150 deg; parameters
-override). ``twa_b`` is the wind angle of the direct course to the mark, ``a =
-|twa_b|``, and ``side`` the tack the boat is on (+1 port, -1 starboard).
+VMG angles at the current wind speed (parameters override; without a polar,
+45 and 165 deg: the physics models run deep, their downwind VMG peaks at
+170-180 deg, so 165 deg is a compromise with light-air keelboats, 145-155 deg).
+``twa_b`` is the wind angle of the direct course to the mark, ``a = |twa_b|``,
+and ``side`` the tack the boat is on (+1 port, -1 starboard).
 
 Rules, in order of priority:
 
@@ -61,6 +63,8 @@ from sail_pilot.guidance.base import (
 from sail_pilot.validation import Validated, param
 
 DEG = math.pi / 180.0
+FALLBACK_BEAT_RAD = 45 * DEG
+FALLBACK_RUN_RAD = 165 * DEG
 
 
 @dataclass(frozen=True)
@@ -123,8 +127,8 @@ class LaylineStrategy(StrategyBase):
     def angles(self, tws_mps: float) -> tuple[float, float]:
         """(beat, run) true wind angles, rad, for this wind speed."""
         p = self.params
-        beat = self.polar_angle(p.beat_twa_rad, tws_mps, "upwind", 45 * DEG)
-        run = self.polar_angle(p.run_twa_rad, tws_mps, "downwind", 150 * DEG)
+        beat = self.polar_angle(p.beat_twa_rad, tws_mps, "upwind", FALLBACK_BEAT_RAD)
+        run = self.polar_angle(p.run_twa_rad, tws_mps, "downwind", FALLBACK_RUN_RAD)
         return beat, max(run, beat + 1 * DEG)
 
     def decide(self, sit: Situation) -> Decision:
