@@ -17,7 +17,7 @@ environment:
 sensors:
   gps: {rate_hz: 1.0, position_sigma_m: 2.5, position_tau_s: 60.0, velocity_sigma_mps: 0.05, latency_s: 0.0}
   wind_vane: {rate_hz: 1.0, angle_sigma_deg: 3.0, speed_sigma_mps: 0.2}
-  imu: {rate_hz: 10.0, heading_sigma_deg: 1.0}
+  imu: {rate_hz: 2.0, heading_sigma_deg: 1.0}       # an HMC6343 polled by the MCU every 0.5 s (paper 2)
   water_speed: {rate_hz: 1.0, stall_speed_mps: 0.25}
 waypoints:
   radius_m: 25.0
