@@ -9,6 +9,7 @@ No rclpy import.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -65,7 +66,7 @@ def expand(exp: Experiment, extra_overrides: Sequence[str] = ()) -> list[RunSpec
         except MissionError as exc:
             raise SweepError(f"{exp.source}: grid setting {setting.index} ({setting.label}): {exc}") from None
         for j, seed in enumerate(exp.seeds):
-            m = dict(mission) if j == 0 else apply_overrides(mission, [], source=source)  # deep copy
+            m = copy.deepcopy(mission)
             m["seed"] = seed
             rid = run_id(setting.index, j, len(exp.settings), len(exp.seeds))
             runs.append(RunSpec(rid, setting, seed, m, source))
