@@ -82,7 +82,7 @@ def test_summary_is_byte_stable(tmp_path: Path) -> None:
 
 
 def test_engine_registry() -> None:
-    with pytest.raises(UsageError, match=r"--engine 'warp' is unknown; known engines: inprocess"):
+    with pytest.raises(UsageError, match=r"--engine 'warp' is unknown; known engines: .*inprocess"):
         get_engine("warp")
     register_engine("fake", lambda *a: "ran")
     try:
