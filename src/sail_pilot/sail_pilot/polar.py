@@ -89,6 +89,7 @@ class Polar:
         self.extra = dict(extra or {})
         self.boat, self.method, self.model_version = boat, method, model_version
         self.vmg: list[VmgRow] = list(vmg) if vmg else self._vmg_from_grid()
+        self._vmg_tables: dict[str, tuple[np.ndarray, np.ndarray]] = {}
 
     # -- reading ----------------------------------------------------------------------------------
     @classmethod
@@ -244,10 +245,13 @@ class Polar:
         return rows
 
     def _vmg_interp(self, attr: str, tws_mps: float) -> float:
-        pts = [(r.tws_mps, getattr(r, attr)) for r in self.vmg if math.isfinite(getattr(r, attr))]
-        if not pts:
+        table = self._vmg_tables.get(attr)
+        if table is None:  # built once per column (lookups run on every pilot tick)
+            pts = sorted((r.tws_mps, getattr(r, attr)) for r in self.vmg if math.isfinite(getattr(r, attr)))
+            table = self._vmg_tables[attr] = (np.array([p[0] for p in pts]), np.array([p[1] for p in pts]))
+        xs, ys = table
+        if xs.size == 0:
             return math.nan
-        xs, ys = zip(*sorted(pts), strict=True)
         return float(np.interp(float(tws_mps), xs, ys))
 
     def best_upwind_twa_rad(self, tws_mps: float) -> float:

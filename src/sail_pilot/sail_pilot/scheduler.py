@@ -119,14 +119,14 @@ class TaskScheduler:
 
     def next_due_s(self) -> float:
         """The earliest timestamp among the tasks (inf when there are none)."""
-        return min((t.next_due_s for t in self._tasks.values()), default=math.inf)
+        return min((t.phase_s + t.k * t.period_s for t in self._tasks.values()), default=math.inf)
 
     def run_due(self, now_s: float) -> list[TaskRun]:
         """Run every task whose timestamp is <= ``now_s`` (earliest first), once each; return what ran.
 
         Overruns found on the way are appended to :attr:`overruns` (see the module docstring).
         """
-        due = [t for t in (self._tasks[n] for n in self._order) if t.next_due_s <= now_s]
+        due = [t for t in self._tasks.values() if t.phase_s + t.k * t.period_s <= now_s]  # insertion order
         due.sort(key=lambda t: t.next_due_s)  # stable: same instant keeps insertion order
         ran: list[TaskRun] = []
         for t in due:
