@@ -96,6 +96,8 @@ class FoilParams:
     """Rudder: largest deflection; sail: largest sheet limit (rad). Unused for the keel."""
     rate_radps: float = math.inf
     """Rudder: slew-rate limit (rad/s). Unused otherwise."""
+    luff_rad: float = 0.0
+    """Sail: half-width of the cloth's luffing band (rad): lift builds up only past it. 0 for fins."""
 
     @property
     def ar_effective(self) -> float:
@@ -190,6 +192,7 @@ SCHEMA: dict[str, dict[str, tuple[str, str, Check]]] = {
         **_FOIL_COMMON,
         "height_ce": ("arm_m", "length", POS),
         "sheet_max": ("limit_rad", "angle", HALF_PI),
+        "luff": ("luff_rad", "angle", ("in [0, 15] deg", lambda x: 0.0 <= x <= math.radians(15.0) + 1e-12)),
     },
 }
 TOP_KEYS = {"name", "description", *SCHEMA}

@@ -53,10 +53,11 @@ IE, IN, IYAW, IU, IV, IR, IPHI, IP = range(NX)
 P_M, P_M11, P_M22, P_M33, P_M44, P_RHOW, P_RHOA = range(7)
 P_LWL, P_WET, P_FF, P_VOL, P_CRMAX, P_FNH, P_CREXP, P_CCF, P_TC = range(7, 16)
 P_DU, P_DV, P_DR, P_DP, P_GM, P_HEEL = range(16, 22)
-P_KEEL, P_RUDDER, P_SAIL = 22, 31, 40
-F_AREA, F_X, F_ARM, F_SLOPE, F_ARE, F_CD0, F_STALL, F_WIDTH, F_CDMAX = range(9)
-P_RMAX, P_RRATE, P_SMAX, P_AMAX, P_ZH, P_FNHN = range(49, 55)
-NP = 55
+F_AREA, F_X, F_ARM, F_SLOPE, F_ARE, F_CD0, F_STALL, F_WIDTH, F_CDMAX, F_LUFF = range(10)
+FOIL_LEN = 10
+P_KEEL, P_RUDDER, P_SAIL = 22, 22 + FOIL_LEN, 22 + 2 * FOIL_LEN
+P_RMAX, P_RRATE, P_SMAX, P_AMAX, P_ZH, P_FNHN = range(22 + 3 * FOIL_LEN, 28 + 3 * FOIL_LEN)
+NP = 28 + 3 * FOIL_LEN
 
 # --- force breakdown layout (out rows of forces_one) ---
 FORCE_NAMES = (
@@ -97,7 +98,8 @@ def _foil(P: np.ndarray, o: int, flow_x: float, flow_n: float, cos_te: float, si
     ``(x, -z_arm sin(phi), z_arm cos(phi))``, so ``N = x Y - y X`` and ``K = -z_arm F_n``.
     """
     fx, fn, alpha = wing_force_cs(flow_x, flow_n, cos_te, sin_te, rho, P[o + F_AREA], P[o + F_SLOPE],
-                                  P[o + F_ARE], P[o + F_CD0], P[o + F_STALL], P[o + F_WIDTH], P[o + F_CDMAX])
+                                  P[o + F_ARE], P[o + F_CD0], P[o + F_STALL], P[o + F_WIDTH], P[o + F_CDMAX],
+                                  P[o + F_LUFF])
     y = fn * c
     return fx, y, P[o + F_X] * y + z_arm * s * fx, -z_arm * fn, alpha
 

@@ -42,7 +42,7 @@ def foil_coefficients(f: FoilParams) -> FoilCoefficients:
     """The full-circle coefficient parameters of one wing."""
     are = f.ar_effective
     return FoilCoefficients(helmbold_slope_per_rad(are), are, f.cd0, f.stall_rad, STALL_WIDTH_RAD,
-                            viterna_cd_max(f.aspect_ratio))
+                            viterna_cd_max(f.aspect_ratio), f.luff_rad)
 
 
 def _fin_added_mass_kg(f: FoilParams, rho: float) -> tuple[float, float]:
@@ -135,6 +135,7 @@ def model_params(boat: BoatParams, rho_water_kgpm3: float = RHO_WATER_KGPM3,
         P[off + m.F_STALL] = co.stall_rad
         P[off + m.F_WIDTH] = co.stall_width_rad
         P[off + m.F_CDMAX] = co.cd_max
+        P[off + m.F_LUFF] = co.luff_rad
     P[m.P_RMAX] = boat.rudder_max_rad
     P[m.P_RRATE] = boat.rudder_rate_radps
     P[m.P_SMAX] = boat.sheet_max_rad

@@ -69,9 +69,12 @@ class FoilCoefficients:
     """Width parameter of the blend around the stall angle (the blend spans +-2.5 widths), rad."""
     cd_max: float
     """Flat-plate drag coefficient at 90 deg."""
+    luff_rad: float = 0.0
+    """Cloth only: half-width of the luffing band, rad (0 for a rigid foil; see :func:`foil_cl_cd_sc`)."""
 
-    def as_tuple(self) -> tuple[float, float, float, float, float, float]:
-        return (self.slope_per_rad, self.ar_effective, self.cd0, self.stall_rad, self.stall_width_rad, self.cd_max)
+    def as_tuple(self) -> tuple[float, float, float, float, float, float, float]:
+        return (self.slope_per_rad, self.ar_effective, self.cd0, self.stall_rad, self.stall_width_rad, self.cd_max,
+                self.luff_rad)
 
 
 @njit(cache=True, inline="always")
@@ -88,27 +91,37 @@ def blend_weight(abs_alpha: float, stall: float, width: float) -> float:
 @njit(cache=True, inline="always")
 def foil_cl_cd_sc(
     alpha_rad: float, s: float, c: float, slope: float, ar_e: float, cd0: float, stall: float, width: float,
-    cd_max: float,
+    cd_max: float, luff: float,
 ) -> tuple[float, float]:
-    """:func:`foil_cl_cd` for ``alpha_rad`` in [-pi, pi] with its sine ``s`` and cosine ``c`` precomputed."""
+    """:func:`foil_cl_cd` for ``alpha_rad`` in [-pi, pi] with its sine ``s`` and cosine ``c`` precomputed.
+
+    With ``luff > 0`` (a cloth sail) the attached lift uses the effective angle
+    ``alpha^2 / (4 luff)`` below ``2 luff`` and ``|alpha| - luff`` above: zero lift
+    and zero slope at zero angle of attack, continuous with a continuous slope.
+    """
     sig = blend_weight(abs(alpha_rad), stall, width)
     cl_fp = cd_max * s * c
     cd_fp = cd0 + cd_max * s * s
     if sig >= 1.0:
         return cl_fp, cd_fp
     cl_att = slope * alpha_rad
+    if luff > 0.0:  # cloth: the luff flutters and the lift builds up only beyond the luffing band (C1 ramp)
+        aa = abs(alpha_rad)
+        eff = aa * aa / (4.0 * luff) if aa < 2.0 * luff else aa - luff
+        cl_att = slope * eff if alpha_rad > 0.0 else -slope * eff
     cd_att = cd0 + cl_att * cl_att / (math.pi * ar_e)
     return (1.0 - sig) * cl_att + sig * cl_fp, (1.0 - sig) * cd_att + sig * cd_fp
 
 
 @njit(cache=True)
 def foil_cl_cd(
-    alpha_rad: float, slope: float, ar_e: float, cd0: float, stall: float, width: float, cd_max: float
+    alpha_rad: float, slope: float, ar_e: float, cd0: float, stall: float, width: float, cd_max: float,
+    luff: float,
 ) -> tuple[float, float]:
     """Lift and drag coefficients at ``alpha_rad`` (any real angle; wrapped to [-pi, pi])."""
     s = math.sin(alpha_rad)
     c = math.cos(alpha_rad)
-    return foil_cl_cd_sc(math.atan2(s, c), s, c, slope, ar_e, cd0, stall, width, cd_max)
+    return foil_cl_cd_sc(math.atan2(s, c), s, c, slope, ar_e, cd0, stall, width, cd_max, luff)
 
 
 def cl_cd(alpha_rad: np.ndarray | float, coeffs: FoilCoefficients) -> tuple[np.ndarray, np.ndarray]:
@@ -131,7 +144,7 @@ def angle_of_attack(chord_x: float, chord_y: float, flow_x: float, flow_y: float
 @njit(cache=True, inline="always")
 def wing_force_cs(
     flow_x: float, flow_n: float, cos_te: float, sin_te: float, rho: float, area: float,
-    slope: float, ar_e: float, cd0: float, stall: float, width: float, cd_max: float,
+    slope: float, ar_e: float, cd0: float, stall: float, width: float, cd_max: float, luff: float,
 ) -> tuple[float, float, float]:
     """:func:`wing_force` with the trailing-edge angle given by its cosine and sine."""
     sp2 = flow_x * flow_x + flow_n * flow_n
@@ -145,7 +158,7 @@ def wing_force_cs(
     sa = cx * wn - cy * wx
     ca = cx * wx + cy * wn
     alpha = math.atan2(sa, ca)
-    cl, cd = foil_cl_cd_sc(alpha, sa, ca, slope, ar_e, cd0, stall, width, cd_max)
+    cl, cd = foil_cl_cd_sc(alpha, sa, ca, slope, ar_e, cd0, stall, width, cd_max, luff)
     q_a = 0.5 * rho * sp2 * area
     # drag along w_hat, lift along rot90(w_hat) = (-wn, wx)
     return q_a * (cd * wx - cl * wn), q_a * (cd * wn + cl * wx), alpha
@@ -154,7 +167,7 @@ def wing_force_cs(
 @njit(cache=True)
 def wing_force(
     flow_x: float, flow_n: float, te_angle_rad: float, rho: float, area: float,
-    slope: float, ar_e: float, cd0: float, stall: float, width: float, cd_max: float,
+    slope: float, ar_e: float, cd0: float, stall: float, width: float, cd_max: float, luff: float = 0.0,
 ) -> tuple[float, float, float]:
     """Force ``(F_x, F_n)`` (N) on a wing and its angle of attack (rad), in the wing's plane.
 
@@ -165,4 +178,4 @@ def wing_force(
     ``(-cos(te), sin(te))``.
     """
     return wing_force_cs(flow_x, flow_n, math.cos(te_angle_rad), math.sin(te_angle_rad), rho, area, slope,
-                         ar_e, cd0, stall, width, cd_max)
+                         ar_e, cd0, stall, width, cd_max, luff)

@@ -109,13 +109,16 @@ def test_current_alone_carries_a_boat_at_rest() -> None:
     out = sim.outputs()
     np.testing.assert_allclose(out.vel_ground_enu_mps[0], want, atol=1e-9)
     np.testing.assert_allclose([out.east_m[0], out.north_m[0]], want * 120.0, atol=1e-6)
-    # with the sail up, the still air's drag on it holds the boat back only a little
+    # with the sail up, the still air's drag on the rig holds the boat back a little, never forward
     sim = Simulator(boat, environment_from_config({"current": cur}))
     sim.reset(yaw_enu_rad=math.pi / 4)
-    sim.run(2400, 0.0, boat.sheet_max_rad)
+    sim.run(12000, 0.0, boat.sheet_max_rad)
     out = sim.outputs()
-    assert out.sog_mps[0] == pytest.approx(0.5, rel=0.05)
+    assert 0.9 * 0.5 < out.sog_mps[0] < 0.5
     assert abs(wrap_pi(out.cog_enu_rad[0] - math.pi / 4)) < 2.0 * DEG
+    # the shortfall is a steady balance: the rig's drag (aft) against the underwater drag of the slip
+    f = sim.forces()[0]
+    assert f[4] < 0.0 and abs(f[0]) < 0.02 * abs(f[4])  # sail_X < 0, total X ~ 0
 
 
 def _hold_course(sim: Simulator, yaw_ref: float, sheet: float, n: int) -> None:

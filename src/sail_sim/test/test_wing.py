@@ -91,3 +91,20 @@ def test_lift_does_no_work_on_the_flow() -> None:
         sp = math.hypot(wx, wn)
         q_a = 0.5 * 1.225 * sp**2 * 10.0
         assert fx * wx + fn * wn == pytest.approx(cd * q_a * sp, rel=1e-9, abs=1e-9)
+
+
+def test_cloth_luffing_band() -> None:
+    """A cloth sail: no lift and no lift slope at zero angle of attack; full slope past twice the band."""
+    luff = math.radians(5.0)
+    cloth = FoilCoefficients(COEFFS.slope_per_rad, AR_E, 0.05, math.radians(20.0), math.radians(3.0), 1.2, luff)
+    assert cl_cd(0.0, cloth)[0] == 0.0
+    small = math.radians(1.0)
+    assert abs(cl_cd(small, cloth)[0]) < 0.1 * cl_cd(small, COEFFS)[0]  # luffing: hardly any lift
+    a = math.radians(12.0)
+    assert cl_cd(a, cloth)[0] == pytest.approx(cloth.slope_per_rad * (a - luff), rel=1e-9)
+    al = np.radians(np.linspace(-180, 180, 36001))
+    cl, _cd = cl_cd(al, cloth)
+    assert np.max(np.abs(np.diff(cl))) < 0.01  # still continuous
+    slope = np.diff(cl) / np.diff(al)
+    assert np.max(np.abs(np.diff(slope))) < 0.05  # and its slope too (C1 ramp)
+    np.testing.assert_allclose(cl, -cl_cd(-al, cloth)[0], atol=1e-12)
