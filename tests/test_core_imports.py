@@ -123,6 +123,15 @@ CORE_MODULES = [
     "sail_drivers.driver.replay",
     "sail_drivers.driver.params",
     "sail_drivers.driver.messages",
+    # sail_bringup in-process engine
+    "sail_bringup.engine",
+    "sail_bringup.engine.registry",
+    "sail_bringup.engine.inprocess",
+    "sail_bringup.engine.world",
+    "sail_bringup.engine.ports",
+    "sail_bringup.engine.outputs",
+    "sail_bringup.engine.metrics",
+    "sail_bringup.engine.plots",
 ]
 
 
