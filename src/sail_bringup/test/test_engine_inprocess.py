@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -82,3 +84,17 @@ def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     assert "unknown key 'duration_z'" in capsys.readouterr().err
     assert main([*argv, "--pilot", "nope"]) == 2
     assert "known strategies: alves, layline, sealeon" in capsys.readouterr().err
+
+
+def test_a_whole_run_never_imports_rclpy(tmp_path: Path) -> None:
+    code = (
+        "import sys\n"
+        "from sail_bringup.engine import RunOptions, get_engine\n"
+        "from sail_bringup.mission import load_mission\n"
+        f"get_engine('inprocess')(load_mission('default', ['duration_s=20']), {str(tmp_path / 'r')!r}, "
+        "RunOptions(progress=False))\n"
+        "sys.exit(3 if any(m == 'rclpy' or m.startswith('rclpy.') for m in sys.modules) else 0)\n"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert (tmp_path / "r" / "track.png").stat().st_size > 10_000 and (tmp_path / "r" / "vmg.png").is_file()
