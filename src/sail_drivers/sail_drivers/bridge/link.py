@@ -176,6 +176,21 @@ class SerialLink:
         self.stats.bytes_in += len(data)
         return data
 
+    def read_available(self) -> bytes:
+        """What is waiting now, without blocking (b'' when closed or idle; never raises)."""
+        if not self.ensure_open():
+            return b""
+        ser = self._ser
+        assert ser is not None
+        try:
+            waiting = ser.in_waiting
+            data = ser.read(waiting) if waiting else b""
+        except (serial.SerialException, OSError, TypeError, AttributeError) as err:
+            self._lost("read", err)
+            return b""
+        self.stats.bytes_in += len(data)
+        return data
+
     def write(self, data: bytes) -> bool:
         """Send ``data``; False (and the data dropped) when the port is closed or fails."""
         with self._write_lock:

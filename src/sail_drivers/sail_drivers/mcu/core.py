@@ -79,8 +79,10 @@ class VirtualMcu:
         self.clock = McuClock(self.options.time_scale)
         self.log = log
         self.origin = origin
-        # the reader threads need the link read timeout short so that stop() is quick
-        self.links = {name: SerialLink(name, port, ports.baud, on_event=lambda m: log(f"mcu: {m}"))
+        # the compass link waits at most compass_timeout_s for an answer's first byte
+        timeouts = {"gps": 0.05, "wind": 0.05, "compass": self.options.compass_timeout_s}
+        self.links = {name: SerialLink(name, port, ports.baud, read_timeout_s=timeouts[name],
+                                       on_event=lambda m: log(f"mcu: {m}"))
                       for name, port in (("gps", ports.gps), ("wind", ports.wind), ("compass", ports.compass))}
         self.sensors = SerialSensors(self.links["gps"], self.links["wind"], self.links["compass"], self.clock.now_s,
                                      compass_timeout_s=self.options.compass_timeout_s,

@@ -96,8 +96,7 @@ class SerialSensors:
     def read_compass(self) -> ImuReading | None:
         """Poll the compass with 0x50 and decode its answer (None on no answer or a bad one)."""
         link = self.links["compass"]
-        link.read_timeout_s = min(link.read_timeout_s, self.compass_timeout_s)
-        self._drain(link)
+        link.read_available()  # drop stale bytes (a late answer to an earlier poll)
         if not link.write(bytes([Hmc6343Command.POST_HEADING])):
             self.compass_stats["not_connected"] += 1
             return None
@@ -105,7 +104,7 @@ class SerialSensors:
         answer = b""
         deadline = time.monotonic() + self.compass_timeout_s
         while len(answer) < RESPONSE_LEN and time.monotonic() < deadline:
-            answer += link.read()
+            answer += link.read()  # waits at most the link's read timeout for the first byte
         if len(answer) != RESPONSE_LEN:
             self.compass_stats["timeouts" if not answer else "bad_length"] += 1
             return None
@@ -118,16 +117,6 @@ class SerialSensors:
         now = self.now_s()
         self.last_compass_s = now
         return imu_reading_from_hmc6343(att, now, variation_rad=self.variation_rad)
-
-    @staticmethod
-    def _drain(link: SerialLink) -> None:
-        """Drop stale bytes (a late answer to an earlier poll) before a new request."""
-        saved, link.read_timeout_s = link.read_timeout_s, 0.0
-        try:
-            while link.connected and link.read():
-                pass
-        finally:
-            link.read_timeout_s = saved
 
     def take_waypoints(self, quiet_s: float = 0.5) -> list[Wpl] | None:
         """The WPL list once no WPL came for ``quiet_s`` (wall); None while none is pending."""
