@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 from sail_bringup.sweep import SweepOptions, load_experiment, parse_seeds, run_sweep, with_seeds
+from sail_bringup.sweep.driver import code_version
 
 
 def _cpu_s() -> float:
@@ -38,7 +39,8 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     exp = with_seeds(load_experiment(args.experiment), parse_seeds(args.seeds))
     print(f"{exp.name}: {exp.n_runs} runs ({len(exp.settings)} settings x {len(exp.seeds)} seeds), "
-          f"overrides {args.overrides or 'none'}; {os.cpu_count()} CPUs; load {os.getloadavg()[0]:.2f}")
+          f"overrides {args.overrides or 'none'}; {os.cpu_count()} CPUs; load {os.getloadavg()[0]:.2f}; "
+          f"code {code_version()}")
     walls: dict[int, float] = {}
     texts: dict[int, bytes] = {}
     with tempfile.TemporaryDirectory(prefix="sailbot-bench-sweep-") as tmp:
@@ -62,7 +64,8 @@ def main(argv: list[str] | None = None) -> int:
     for jobs in args.jobs[1:]:
         ratio = walls[jobs] / walls[ref]
         print(f"ratio wall(--jobs {jobs}) / wall(--jobs {ref}) = {ratio:.3f} (goal <= 0.60: "
-              f"{'met' if ratio <= 0.60 else 'NOT met'}); results.csv identical: {texts[jobs] == texts[ref]}")
+              f"{'met' if ratio <= 0.60 else 'NOT met'}); results.csv identical: {texts[jobs] == texts[ref]}"
+              + ("" if texts[jobs] == texts[ref] else " (did the code or a config file change between the runs?)"))
     return 0
 
 
