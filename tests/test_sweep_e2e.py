@@ -65,6 +65,12 @@ def test_sweep_cli_bad_input_exits_2_before_running(tmp_path: Path, capsys) -> N
     assert main(["sweep", str(exp), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert "sailbot sweep: error:" in err and "unknown key 'compass_z' under pilot.periods" in err
+    exp.write_text("base_mission: tiny.yaml\ngrid: {pilot.periods.compass_s: [1, 2], pilot.strategy: [alves, layline]}"
+                   "\nseeds: {first: 3, count: 2}\n")
+    assert main(["sweep", str(exp), "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    assert "bad: 8 valid runs = 4 settings x 2 seeds (3, 4) on tiny.yaml" in out
+    assert "setting 3: compass_s=2, strategy=layline" in out
     exp.write_text(f"base_mission: {tmp_path / 'tiny.yaml'}\ngrid: {{}}\nseeds: [1]\n")
     assert main(["sweep", str(exp), "--out", str(tmp_path / "o")]) == 2
     assert "grid: is empty" in capsys.readouterr().err

@@ -37,6 +37,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--run-plots", action="store_true", help="also write track.png and vmg.png for every run")
     parser.add_argument("--no-plots", action="store_true", help="skip the sweep's trajectories.png and vmg.png")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="expand and validate every run, print the settings and seeds, run nothing")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -49,6 +51,15 @@ def run(args: argparse.Namespace) -> int:
     options = SweepOptions(jobs=jobs, executor=args.executor, scheduler=args.scheduler, overrides=args.overrides,
                            run_plots=args.run_plots, plots=not args.no_plots, progress=not args.no_progress)
     out = args.out if args.out is not None else Path("bags") / "sweeps" / exp.name
+    if args.dry_run:
+        from sail_bringup.sweep import prepare
+
+        runs, _ = prepare(exp, options)
+        print(f"{exp.name}: {len(runs)} valid runs = {len(exp.settings)} settings x {len(exp.seeds)} seeds "
+              f"({', '.join(map(str, exp.seeds))}) on {Path(runs[0].source).name}; would write to {out}")
+        for st in exp.settings:
+            print(f"  setting {st.index}: {st.label}")
+        return 0
     result = run_sweep(exp, out, options)
     print(result.files["table"].read_text())
     n, failed = len(result.runs), result.n_failed
