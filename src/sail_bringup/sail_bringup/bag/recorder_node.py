@@ -31,6 +31,8 @@ from sail_bringup.bag.writer import BagWriter
 from sail_msgs_py.rosutil import spin_node
 
 NODE_NAME = "bag_recorder"
+DRAIN_MAX = 1000
+"""Most messages taken from one subscription per callback before the executor runs again."""
 
 
 def _duration_ns(d: object) -> int:
@@ -118,8 +120,8 @@ class BagRecorder(Node):
         self.lost[topic] = 0
 
         def on_message(data: bytes, topic: str = topic) -> None:
-            self.received[topic] += 1
-            self.writer.write(topic, self._clock.now().nanoseconds, data)
+            self._store(topic, data)
+            self._drain(topic)
 
         def on_lost(info: object, topic: str = topic) -> None:
             self.lost[topic] += int(getattr(info, "total_count_change", 1))
@@ -130,6 +132,29 @@ class BagRecorder(Node):
         )
         self.get_logger().info(f"subscribed to {topic} [{msgtype}] {spec.reliability}/{spec.durability}")
         print(f"bag_recorder: subscribed to {topic} [{msgtype}]", flush=True)
+
+    def _store(self, topic: str, data: bytes) -> None:
+        self.received[topic] += 1
+        self.writer.write(topic, self._clock.now().nanoseconds, data)
+
+    def _drain(self, topic: str) -> None:
+        """Take what else is queued on ``topic`` directly, without a trip through the executor.
+
+        One executor round trip costs far more than the write itself; taking a burst in
+        one go is what lets the recorder keep up at many thousand messages per second.
+        """
+        sub = self._subs.get(topic)
+        if sub is None:
+            return
+        for _ in range(DRAIN_MAX):
+            try:
+                with sub.handle:
+                    taken = sub.handle.take_message(sub.msg_type, True)
+            except Exception:  # the subscription is being destroyed: the executor takes over
+                return
+            if taken is None:
+                return
+            self._store(topic, taken[0])
 
     # -- housekeeping ---------------------------------------------------------------------------
 
