@@ -65,6 +65,8 @@ def test_bad_input_fails_before_any_run(base: Path, tmp_path: Path) -> None:
         run_sweep(_exp(base, periods=(0.5, -1)), out, _opts(check_external=True))
     with pytest.raises(SweepError, match=r"--jobs 0 must be an integer >= 1"):
         run_sweep(_exp(base), out, _opts(jobs=0))
+    with pytest.raises(SweepError, match=r"--scheduler 'tcp://127.0.0.1:1' is only for --executor dask"):
+        run_sweep(_exp(base), out, _opts(scheduler="tcp://127.0.0.1:1"))
     with pytest.raises(SweepError, match=r"--executor 'slurm' is unknown; allowed: local, dask"):
         run_sweep(_exp(base), out, _opts(executor="slurm"))
     base.unlink()

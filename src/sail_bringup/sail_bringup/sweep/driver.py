@@ -79,6 +79,10 @@ def prepare(exp: Experiment, options: SweepOptions) -> tuple[list[RunSpec], list
     get_executor(options.executor)
     if options.executor == "local" and options.jobs < 1:
         raise SweepError(f"--jobs {options.jobs!r} must be an integer >= 1")
+    if options.executor == "local" and options.scheduler:
+        raise SweepError(f"--scheduler {options.scheduler!r} is only for --executor dask")
+    if options.executor == "dask" and not options.scheduler:
+        raise SweepError("--executor dask needs --scheduler ADDR (e.g. tcp://127.0.0.1:8786)")
     runs = expand(exp, options.overrides)
     missions = validate(runs, check_external=options.check_external)
     return runs, missions
