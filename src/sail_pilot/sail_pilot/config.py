@@ -60,7 +60,7 @@ class SailControllerConfig(Validated):
     max_sheet_rad: float = param(HALF_PI, lo=0.0, hi=HALF_PI, unit="rad")
     done_sheet_rad: float = param(HALF_PI, lo=0.0, hi=HALF_PI, unit="rad",
                                   doc="the sheet once the mission is done (eased right out)")
-    bear_away_ease_rad: float | None = param(math.radians(20.0), lo=0.0, hi=math.pi, optional=True, unit="rad",
+    bear_away_ease_rad: float | None = param(math.radians(10.0), lo=0.0, hi=math.pi, optional=True, unit="rad",
                                              doc="ease the sheet right out while the boat must bear away by more "
                                                  "than this (a tight sail pins the bow to the wind); None: never")
     bear_away_max_twa_rad: float = param(math.radians(40.0), lo=0.0, hi=HALF_PI, unit="rad",
@@ -128,8 +128,8 @@ class HoldConfig(Validated):
                                  doc="inside this fraction of the radius, stop: luff at hold_twa, sheet eased")
     exit_fraction: float = param(1.5, lo=1.0, hi=10.0, unit="",
                                  doc="keep holding (creeping back) while within this multiple of the radius")
-    hold_twa_rad: float = param(0.0, lo=0.0, hi=math.radians(120.0), unit="rad",
-                                doc="true wind angle held (on the current side) to stop: 0 = head to wind")
+    hold_twa_rad: float = param(math.radians(10.0), lo=0.0, hi=math.radians(120.0), unit="rad",
+                                doc="true wind angle held to stop, on the side the boat arrived on (sheet eased)")
     creep_twa_rad: float = param(math.radians(50.0), lo=0.0, hi=math.pi / 2, unit="rad",
                                  doc="outside the core, creep back to the centre no closer to the wind than this")
     creep_speed_mps: float = param(0.8, lo=0.0, hi=10.0, unit="m/s",

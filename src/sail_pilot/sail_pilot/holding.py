@@ -10,10 +10,12 @@ so the pilot stops and hovers there:
   rounding up from a run carries a keelboat some 15-20 m back upwind before it
   stops (measured on the First Class 8 model);
 - **stop** (mode ``holding``): inside ``core_fraction`` of the radius, luff at
-  ``hold_twa_rad`` (0: head to wind) with the sheet eased right out;
+  ``hold_twa_rad`` (10 deg: nearly head to wind, on the side the boat arrived on,
+  so that the bow does not swing through the wind) with the sheet eased right out;
 - **creep back**: between the core and ``exit_fraction`` of the radius (a boat
-  in irons drifts backwards), steer for the centre, no closer to the wind than
-  ``creep_twa_rad``, with the normal trim, depowered above ``creep_speed_mps``
+  in irons drifts backwards), steer for the centre, or close-hauled at
+  ``creep_twa_rad`` on the holding side when the centre is closer to the wind
+  than that, with the normal trim, depowered above ``creep_speed_mps``
   (sheet eased forward of the beam, sheeted in abaft it);
 - **exit**: beyond ``exit_fraction`` of the radius, guidance takes over again.
 
@@ -49,6 +51,7 @@ class MarkHolder:
         self.eased_sheet_rad = eased_sheet_rad
         self.tight_sheet_rad = tight_sheet_rad
         self.active = False
+        self.side = 1.0
 
     def reset(self) -> None:
         self.active = False
@@ -72,20 +75,22 @@ class MarkHolder:
             self.active = False
             return None
         d = mark.distance_m(east_m, north_m)
+        twa = wrap_pi(wind_from_enu_rad - yaw_enu_rad)
         if self.active:
             self.active = d <= c.exit_fraction * mark.radius_m
         else:
             self.active = self.entry(mark, east_m, north_m, wind_from_enu_rad, yaw_enu_rad)
+            self.side = 1.0 if twa >= 0.0 else -1.0  # the side it arrived on: holding never tacks
         if not self.active:
             return None
-        twa = wrap_pi(wind_from_enu_rad - yaw_enu_rad)
-        side = 1.0 if twa >= 0.0 else -1.0
         if d <= c.core_fraction * mark.radius_m:
-            return HoldCommand(wrap_pi(wind_from_enu_rad - side * c.hold_twa_rad), self.eased_sheet_rad, "stop")
+            return HoldCommand(wrap_pi(wind_from_enu_rad - self.side * c.hold_twa_rad), self.eased_sheet_rad, "stop")
         bearing = math.atan2(mark.north_m - north_m, mark.east_m - east_m)
         twa_b = wrap_pi(wind_from_enu_rad - bearing)
-        side_b = 1.0 if twa_b >= 0.0 else -1.0
-        twa_h = side_b * max(abs(twa_b), c.creep_twa_rad)
+        if abs(twa_b) >= c.creep_twa_rad:  # the centre is sailable: straight at it
+            twa_h = twa_b
+        else:  # in the no-go zone: close-hauled on the side it holds on
+            twa_h = self.side * c.creep_twa_rad
         sheet = None
         if sog_mps > c.creep_speed_mps:
             sheet = self.eased_sheet_rad if abs(twa) < math.pi / 2 else self.tight_sheet_rad

@@ -23,9 +23,16 @@ def test_entry_close_to_the_wind_at_the_entry_fraction() -> None:
     # 19 m out is outside the core (10 m): creep back towards the centre, the mark is dead upwind
     assert cmd.phase == "creep" and abs(math.degrees(NORTH - cmd.desired_yaw_enu_rad)) == pytest.approx(50.0)
     assert cmd.sheet_rad == pytest.approx(math.pi / 2)  # 2 m/s is too fast: sail depowered (eased, forward)
-    cmd = h.update(MARK, 0.0, -5.0, NORTH, D(80.0), 0.5)  # in the core: stop head to wind, eased
-    assert cmd.phase == "stop" and cmd.desired_yaw_enu_rad == pytest.approx(NORTH)
+    cmd = h.update(MARK, 0.0, -5.0, NORTH, D(80.0), 0.5)  # in the core: stop nearly head to wind, eased
+    assert cmd.phase == "stop" and math.degrees(cmd.desired_yaw_enu_rad) == pytest.approx(80.0)  # twa +10
     assert cmd.sheet_rad == pytest.approx(math.pi / 2)
+    # the bow swings past the wind (twa -5): holding stays on the side it arrived on, it does not tack
+    cmd = h.update(MARK, 0.0, -4.0, NORTH, D(95.0), 0.1)
+    assert math.degrees(cmd.desired_yaw_enu_rad) == pytest.approx(80.0)
+    # drifted back out of the core with the centre dead upwind: close-hauled on that same side
+    cmd = h.update(MARK, 0.0, -15.0, NORTH, D(95.0), 0.1)
+    assert cmd.phase == "creep" and math.degrees(cmd.desired_yaw_enu_rad) == pytest.approx(40.0)
+    assert cmd.sheet_rad is None  # slow: the normal trim, to get going again
 
 
 def test_offwind_entry_waits_until_the_boat_is_past_the_mark_downwind() -> None:

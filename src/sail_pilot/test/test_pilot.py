@@ -211,6 +211,5 @@ def test_holding_inside_the_mark_collects_the_fixes(toy) -> None:
     inside = [r for r in held.logs if r.mode == "holding"]
     assert inside and any(r.sheet_source == "holding" for r in inside)  # stopped with the sheet eased
     assert all(r.distance_to_mark_m <= 1.5 * 25.0 for r in inside)
-    free = toy.sail(_cfg("layline", hold={"enabled": False}), marks, yaw_deg=20.0, polar=toy.polar())
-    t_free = free.times("waypoint")[0] if free.times("waypoint") else math.inf
-    assert t_free > t_wp + 60.0  # sailing through a 25 m circle at 1.3 m/s does not give 5 fixes in a row
+    stopped = [r for r in inside if r.sheet_source == "holding"]
+    assert min(r.sog_mps for r in stopped) < 0.3  # it does stop

@@ -12,7 +12,8 @@ and ``side`` the tack the boat is on (+1 port, -1 starboard).
 Rules, in order of priority:
 
 1. **Recovery** (mode ``recovery``): when stuck head to wind (``|twa| <
-   stuck_twa`` and speed below ``stuck_speed`` for ``stuck_time``), or when a
+   stuck_twa`` and speed below ``stuck_speed`` for ``stuck_time``, not counting
+   the time spent in a tack or jibe, which has its own timeout), or when a
    tack or jibe is not completed within ``tack_timeout``, bear away to
    ``recovery_twa`` (a beam reach) on the side the bow already points, for
    ``recovery_time``; then resume on that side. The end of a recovery counts
@@ -80,7 +81,7 @@ class LaylineParams(Validated):
     min_tack_interval_s: float = param(30.0, lo=0.0, hi=86400.0, unit="s")
     tack_timeout_s: float = param(30.0, lo=1.0, hi=3600.0, unit="s")
     maneuver_done_tol_rad: float = param(15 * DEG, lo=1 * DEG, hi=90 * DEG, unit="rad")
-    stuck_twa_rad: float = param(30 * DEG, lo=0.0, hi=90 * DEG, unit="rad")
+    stuck_twa_rad: float = param(40 * DEG, lo=0.0, hi=90 * DEG, unit="rad")
     stuck_speed_mps: float = param(0.3, lo=0.0, hi=10.0, unit="m/s")
     stuck_time_s: float = param(15.0, lo=0.0, hi=3600.0, unit="s")
     recovery_twa_rad: float = param(90 * DEG, lo=45 * DEG, hi=150 * DEG, unit="rad")
@@ -152,7 +153,7 @@ class LaylineStrategy(StrategyBase):
             self.side = side_of(sit.twa_rad, self.recovery_side)
             self.last_maneuver_s = t
             self.wind_ref_rad = sit.wind_from_enu_rad
-        if abs(sit.twa_rad) < p.stuck_twa_rad and sit.sog_mps < p.stuck_speed_mps:
+        if self.maneuver is None and abs(sit.twa_rad) < p.stuck_twa_rad and sit.sog_mps < p.stuck_speed_mps:
             self.stuck_since_s = t if self.stuck_since_s is None else self.stuck_since_s
             if t - self.stuck_since_s >= p.stuck_time_s:
                 return self._start_recovery(sit, "stuck head to wind")
@@ -167,6 +168,7 @@ class LaylineStrategy(StrategyBase):
             if done:
                 self.maneuver = None
                 self.wind_ref_rad = sit.wind_from_enu_rad
+                self.stuck_since_s = None  # a boat slowed by its tack gets a fresh stuck timer
             elif t - m.start_s > p.tack_timeout_s:
                 return self._start_recovery(sit, f"{m.kind} timeout")
         twa_b = sit.twa_of(sit.bearing_rad)
