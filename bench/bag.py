@@ -105,7 +105,7 @@ def play_timing(group: ProcessGroup, env: dict, tmp: Path) -> dict:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--rates", default="2000,5000,8000,11000,14000", help="target rates, msg/s, comma-separated")
-    ap.add_argument("--step-s", type=float, default=4.0, help="seconds of publishing per rate step")
+    ap.add_argument("--step-s", type=float, default=10.0, help="seconds of publishing per rate step")
     ap.add_argument("--duration", type=float, default=600.0, help="seconds of the memory run (default 600)")
     ap.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "77")))
     ap.add_argument("--skip-play", action="store_true")
@@ -138,7 +138,8 @@ def main() -> int:
         if len(rss) >= 4:
             half = rss[len(rss) // 2:]
             slope = np.polyfit(half[:, 0] / 60.0, half[:, 1], 1)[0]
-            print(f"recorded {r['recorded']} of {r['published']} (missing {r['missing']}), "
+            print(f"recorded {r['recorded']} of {r['published']} (missing {r['missing']}: "
+                  f"{'zero loss held' if r['missing'] == 0 else 'LOSS over the long run'}), "
                   f"bag {r['recorded'] * r['bytes_per_msg'] / 2**20:.0f} MiB")
             print(f"recorder RSS: start {rss[0, 1]:.1f} MiB, after 10 % {rss[len(rss) // 10, 1]:.1f} MiB, "
                   f"end {rss[-1, 1]:.1f} MiB, peak {rss[:, 1].max():.1f} MiB; second-half slope {slope:+.2f} MiB/min "

@@ -89,6 +89,8 @@ def test_bad_options_fail_before_anything_starts(tmp_path: Path, sim: Path) -> N
     assert res.returncode == 2 and "--rate 0.0 is outside (0, 1000]" in res.stderr
     res = sailbot("play", sim, "--start-offset", "99")
     assert res.returncode == 2 and "past the end of the bag" in res.stderr
+    res = sailbot("play", sim, "--topics", "/nope")
+    assert res.returncode == 2 and "select no topic" in res.stderr and "/gps/fix" in res.stderr
     res = sailbot("record", "-o", sim, "--all")
     assert res.returncode == 2 and "exists already" in res.stderr
     res = sailbot("record", "-o", tmp_path / "r", "--regex", "(")

@@ -20,7 +20,7 @@ import rclpy
 from rclpy.duration import Duration
 from rclpy.node import Node
 
-from sail_bringup.bag.errors import UnknownTypeError
+from sail_bringup.bag.errors import BagOptionError, UnknownTypeError
 from sail_bringup.bag.options import PlayOptions, add_play_arguments, play_options, split_ros_args
 from sail_bringup.bag.pacing import Pacer, offset_start_ns
 from sail_bringup.bag.qos import playback_choice
@@ -44,7 +44,9 @@ class BagPlayer(Node):
         self.bag = bag
         self.topics = options.selection.select(bag.topics)
         if not self.topics:
-            raise UnknownTypeError(f"no topic of bag {bag.path} is selected (bag topics: {', '.join(bag.topics)})")
+            raise BagOptionError(
+                f"--topics/--regex/--exclude select no topic of bag {bag.path} (it has: {', '.join(bag.topics)})"
+            )
         self.publishers_by_topic = {}
         for topic in self.topics:
             info = bag.topics[topic]

@@ -24,13 +24,14 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
-from sail_bringup.bag.errors import UnknownTypeError
+from sail_bringup.bag.errors import BagWriteError, UnknownTypeError
 from sail_bringup.bag.options import RecordOptions, add_record_arguments, record_options, split_ros_args
 from sail_bringup.bag.qos import make_qos, recording_choice
 from sail_bringup.bag.writer import BagWriter
 from sail_msgs_py.rosutil import spin_node
 
 NODE_NAME = "bag_recorder"
+EXIT_WRITE_ERROR = 1
 DRAIN_MAX = 1000
 """Most messages taken from one subscription per callback before the executor runs again."""
 
@@ -135,7 +136,12 @@ class BagRecorder(Node):
 
     def _store(self, topic: str, data: bytes) -> None:
         self.received[topic] += 1
-        self.writer.write(topic, self._clock.now().nanoseconds, data)
+        try:
+            self.writer.write(topic, self._clock.now().nanoseconds, data)
+        except BagWriteError as exc:  # disk full, file removed...: stop, keep what is on disk
+            self.get_logger().error(f"stopping: {exc}")
+            print(f"bag_recorder: error: {exc}", file=sys.stderr, flush=True)
+            raise SystemExit(EXIT_WRITE_ERROR) from None
 
     def _drain(self, topic: str) -> None:
         """Take what else is queued on ``topic`` directly, without a trip through the executor.
@@ -188,7 +194,12 @@ class BagRecorder(Node):
         if self._closed:
             return
         self._closed = True
-        summary = self.writer.close()
+        try:
+            summary = self.writer.close()
+        except BagWriteError as exc:
+            print(f"bag_recorder: error: cannot finish the bag: {exc}; try `sailbot bag recover "
+                  f"{self.options.output}`", file=sys.stderr, flush=True)
+            return
         print(f"bag_recorder: wrote {summary.message_count} messages on {len(summary.counts)} topics "
               f"in {len(summary.files)} file(s) to {summary.path}", flush=True)
         for line in self.report_lines():
