@@ -39,7 +39,7 @@ def real_time_factor(repeats: int = 3) -> None:
             walls.append(res.wall_time_s)
     best = min(walls)
     sim_s = first.sim_time_s
-    print(f"default mission ({mission.name}, pilot {mission.strategy}, dt {mission.dt_s} s): "
+    print(f"default mission ({mission.name}, pilot {mission.strategy}, physics dt {first.summary['dt_s']} s): "
           f"{sim_s:.0f} s simulated")
     print(f"  cold run (incl. numba compile / imports): {cold_s:.2f} s wall")
     print(f"  warm runs: best {best:.3f} s, median {sorted(walls)[len(walls) // 2]:.3f} s wall")
@@ -67,7 +67,7 @@ def peak_rss(hours: float) -> None:
     print(f"microtransat_leg, {hours:g} h simulated: {wall:.1f} s wall ({hours * 3600 / wall:,.0f}x real time)")
     print(f"  trajectory.csv: {rows:,} rows, {size_mb:.1f} MB on disk")
     print(f"  peak RSS: {rss_mb:.0f} MB (goal < {RSS_GOAL_MB:.0f} MB: {'met' if rss_mb < RSS_GOAL_MB else 'NOT met'})")
-    print(f"  last line: {proc.stdout.strip().splitlines()[-1] if proc.stdout.strip() else ''}")
+    print(f"  run: {proc.stdout.strip().splitlines()[0] if proc.stdout.strip() else ''}")
 
 
 def main() -> int:
