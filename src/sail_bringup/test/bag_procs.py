@@ -22,11 +22,12 @@ def expected(i: int) -> dict[str, float]:
             "cov0": float(i)}
 
 
-def _qos(kind: str, depth: int):
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
+def _qos(kind: str, depth: int, latched: bool = False):
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
     rel = ReliabilityPolicy.RELIABLE if kind == "reliable" else ReliabilityPolicy.BEST_EFFORT
-    return QoSProfile(depth=depth, reliability=rel)
+    dur = DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE
+    return QoSProfile(depth=depth, reliability=rel, durability=dur)
 
 
 def pub(args: argparse.Namespace) -> int:
@@ -92,7 +93,7 @@ def sub(args: argparse.Namespace) -> int:
         else:
             node.create_subscription(
                 NavSatFix, args.topic, lambda m: got.append((m.header.stamp.sec, time.monotonic_ns())),
-                _qos(args.qos, args.depth),
+                _qos(args.qos, args.depth, args.latched),
             )
         print("subscribed", flush=True)
         last = time.monotonic()
@@ -129,6 +130,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--linger", type=float, default=5.0)
     p.add_argument("--idle-timeout", type=float, default=10.0)
     p.add_argument("--out", default="received.json")
+    p.add_argument("--latched", action="store_true", help="sub: transient local durability")
     p.add_argument("--kind", choices=("navsat", "clock"), default="navsat",
                    help="sub: NavSatFix (records header.stamp.sec) or rosgraph_msgs/Clock (records clock ns)")
     args = p.parse_args(argv)

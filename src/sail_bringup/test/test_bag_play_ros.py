@@ -6,6 +6,7 @@ import json
 import re
 import signal
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -177,3 +178,26 @@ def test_unknown_type_is_a_clear_error(node_procs, tmp_path: Path) -> None:
     assert player.wait(30.0) == 2
     log = player.log_text()
     assert "my_sail_pkg/msg/Thing" in log and "/custom" in log and "--exclude" in log
+
+
+def test_qos_from_metadata_keeps_a_latched_topic_latched(node_procs, tmp_path: Path) -> None:
+    """A topic recorded as transient local is replayed transient local: a late subscriber still gets it."""
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    T = store.types
+    fix = T["sensor_msgs/msg/NavSatFix"](T["std_msgs/msg/Header"](T["builtin_interfaces/msg/Time"](42, 0), "gps"),
+                                         T["sensor_msgs/msg/NavSatStatus"](0, 1), 1.0, 2.0, 3.0, np.zeros(9), 0)
+    raw = bytes(store.serialize_cdr(fix, "sensor_msgs/msg/NavSatFix"))
+    with BagWriter(tmp_path / "latched") as w:
+        w.add_topic("/latched/fix", "sensor_msgs/msg/NavSatFix", [qos_from_spec(topics.LATCHED_QOS)])
+        w.add_topic("/other/fix", "sensor_msgs/msg/NavSatFix", [qos_from_spec(topics.RELIABLE_QOS)])
+        w.write("/latched/fix", T0_NS, raw)
+        for i in range(1, 41):
+            w.write("/other/fix", T0_NS + i * 100_000_000, raw)  # 4 s more of playback
+    player = node_procs.start_python("player", PLAYER, [str(tmp_path / "latched")])
+    time.sleep(2.0)  # the latched message was published long before the subscriber exists
+    sub, out = start_sub(node_procs, tmp_path, 1, "--latched", topic="/latched/fix")
+    assert sub.wait(30.0) == 0
+    assert received(out)[:, 0].tolist() == [42]
+    assert player.wait(30.0) == 0
