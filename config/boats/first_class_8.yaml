@@ -46,7 +46,7 @@ sail:
   end_plate_factor:   {value: 1.3,   unit: "1", source: "est. deck and hull partly close the foot gap"}
   x:                  {value: -0.30, unit: m,  source: "est. placed for a neutral helm on a 5 m/s beam reach in this model (weather helm grows with heel)"}
   height_ce:          {value: 4.0,   unit: m,  source: "est. 0.38 of the sail-plan span above the deck, 0.6 m deck height"}
-  cd0:                {value: 0.10,  unit: "1", source: "est. profile 0.03 + mast, rigging and topsides windage 0.07 (referred to sail area)"}
+  cd0:                {value: 0.05,  unit: "1", source: "est. sail profile drag plus mast, rigging and topsides windage"}
   stall:              {value: 20,    unit: deg, source: "est. soft sail, peak C_L about 1.3"}
   sheet_max:          {value: 85,    unit: deg, source: "est. boom against the shrouds"}
-  luff:               {value: 5,     unit: deg, source: "est. cloth luffing band: the sail fills and lifts only past about 5-10 deg of attack"}
+  luff:               {value: 0,     unit: deg, source: "paper 1: symmetric wing, no lift only at zero attack (a cloth band of 3-8 deg slows the boat below the ~2.5 m/s of paper 2)"}
