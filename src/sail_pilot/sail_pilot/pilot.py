@@ -128,6 +128,8 @@ class Pilot:
         self.mode = "init"
         self.strategy_mode = "init"
         self.maneuvering: str | None = None
+        self.steer_yaw_enu_rad: float | None = None
+        """The heading the rudder task last steered for (the strategy's, or holding's), ENU yaw, rad."""
         self.rudder_rad = 0.0
         self.sheet_rad = config.sail.max_sheet_rad
         self.sheet_source = "none"
@@ -263,6 +265,7 @@ class Pilot:
         desired = self.desired_yaw_enu_rad if self.decision is not None else yaw
         if hold is not None:
             desired = hold.desired_yaw_enu_rad
+        self.steer_yaw_enu_rad = desired
         if yaw is not None and desired is not None:
             # signed speed along the heading (negative: going astern), from the GPS velocity
             speed = self.fix.sog_mps * math.cos(self.fix.cog_enu_rad - yaw) if self.fix is not None else None

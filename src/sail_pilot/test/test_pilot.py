@@ -213,3 +213,23 @@ def test_holding_inside_the_mark_collects_the_fixes(toy) -> None:
     assert all(r.distance_to_mark_m <= 1.5 * 25.0 for r in inside)
     stopped = [r for r in inside if r.sheet_source == "holding"]
     assert min(r.sog_mps for r in stopped) < 0.3  # it does stop
+
+
+def test_a_stalled_host_is_reported_by_the_watchdog(toy) -> None:
+    from sail_pilot.pilot import Pilot
+    from sail_pilot.waypoints import Origin
+
+    origin = Origin(43.0, 5.0)
+    boat = toy.Boat(origin, math.pi / 2, 5.0)
+    pilot = Pilot(PilotConfig(), UPWIND, origin, boat, boat)
+    pilot.run_due(0.0)
+    pilot.drain_events()
+    ran = pilot.run_due(30.0)  # the host froze for 30 s
+    # each once, no burst of catch-up runs, the longest overdue first
+    assert [r.name for r in ran] == ["compass", "rudder", "wind", "log", "gps"]
+    assert [r.due_s for r in ran] == [0.5, 1.0, 5.0, 5.0, 10.0]
+    late = {e.task: e for e in pilot.drain_events() if e.kind == "watchdog"}
+    assert set(late) == {"compass", "gps", "wind", "rudder", "log"}  # course (60 s) was not due
+    assert late["compass"].late_s == pytest.approx(29.5) and late["compass"].missed_runs == 59
+    assert late["gps"].late_s == pytest.approx(20.0) and late["gps"].missed_runs == 2
+    assert pilot.next_due_s() == pytest.approx(30.5)

@@ -116,9 +116,7 @@ class GuidanceNode(Node):
             elif isinstance(ev, ManeuverStarted):
                 self.tacks += ev.maneuver == "tack"
                 self.jibes += ev.maneuver == "jibe"
-        steer = getattr(self.pilot, "steer_yaw_enu_rad", None)
-        if steer is None:
-            steer = self.pilot.desired_yaw_enu_rad
+        steer = self.pilot.steer_yaw_enu_rad
         if steer is not None:
             self.pub_heading.publish(float_msg(steer))
         mode = "done" if self.pilot.done else self.pilot.mode
