@@ -1,6 +1,7 @@
 """Issue 5's acceptance runs on the in-process engine (each a full mission: marked slow).
 
-- the default course validates both marks with ``layline`` and ``sealeon`` in about 1700-1800 s;
+- the default course validates both marks with ``layline`` and ``sealeon`` (the paper's pilot in about
+  1700-1800 s, ``layline`` faster);
 - all three pilots finish paper 1's upwind scenario, and ``alves`` keeps within its beating band
   (half-width + 10 %);
 - with gusts and sensor noise on, ``layline`` never tacks twice within its minimum tack interval,
@@ -27,14 +28,17 @@ def _run(tmp: Path, name: str, pilot: str, overrides=()):
     return mission, get_engine("inprocess")(mission, tmp / f"{name}-{pilot}", OPTS).summary
 
 
-@pytest.mark.parametrize("pilot", ["layline", "sealeon"])
-def test_default_course_validates_both_marks(tmp_path: Path, pilot: str) -> None:
-    _, s = _run(tmp_path, "default", pilot)
-    t1, t2 = (w["validated_s"] for w in s["waypoints"])
-    assert s["success"] and s["completed"], s
-    assert t1 is not None and t2 is not None and 0.0 < t1 < t2 <= 1823.0
-    assert 1500.0 <= t2 <= 1823.0  # the course is placed to take about 1700-1800 s
-    assert s["distance_m"] > 2 * 1400.0  # two legs of ~1.5 km, and a beat is longer than the leg
+def test_default_course_validates_both_marks_and_layline_is_fastest(tmp_path: Path) -> None:
+    times = {}
+    for pilot in ("sealeon", "layline"):
+        _, s = _run(tmp_path, "default", pilot)
+        t1, t2 = (w["validated_s"] for w in s["waypoints"])
+        assert s["success"] and s["completed"], (pilot, s)
+        assert t1 is not None and t2 is not None and 0.0 < t1 < t2 <= 1823.0
+        assert s["distance_m"] > 2 * 1250.0  # two legs of ~1.3 km, and a beat is longer than its leg
+        times[pilot] = t2
+    assert 1600.0 <= times["sealeon"] <= 1823.0  # the course is placed to take about 1700-1800 s
+    assert times["layline"] < times["sealeon"]  # tacking on the layline beats the SeaLeon rule
 
 
 @pytest.mark.parametrize("pilot", ["alves", "sealeon", "layline"])

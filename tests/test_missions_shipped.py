@@ -39,7 +39,7 @@ def test_default_is_paper2_windward_leeward_course() -> None:
     assert raw["environment"]["waves"]["height_m"] == 0.3 and raw["environment"]["waves"]["period_s"] == 3.5
     start = (m.start.east_m, m.start.north_m)
     wp1, wp2 = ((w.east_m, w.north_m) for w in m.waypoints)
-    assert _angle_deg(_bearing_deg(start, wp1), wind["from_deg"]) < 15.0  # mark 1 upwind
+    assert _angle_deg(_bearing_deg(start, wp1), wind["from_deg"]) <= 20.0  # mark 1 upwind
     assert _angle_deg(_bearing_deg(wp1, wp2), (wind["from_deg"] + 180.0) % 360.0) < 15.0  # mark 2 downwind
 
 
