@@ -112,13 +112,15 @@ def main() -> int:
     args = ap.parse_args()
     env = ros_env(args.domain)
     rates = [int(r) for r in args.rates.split(",")]
-    print(f"bench/bag.py: {os.cpu_count()} cores, domain {args.domain}, NavSatFix on {TOPIC}", flush=True)
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"bench/bag.py: {os.cpu_count()} cores (load average {load}), domain {args.domain}, NavSatFix on {TOPIC}",
+          flush=True)
     with tempfile.TemporaryDirectory(prefix="sailbot-bench-bag-") as tmp_s, ProcessGroup(Path(tmp_s) / "logs") as g:
         tmp = Path(tmp_s)
         print(f"\n1. record rate, {args.step_s:.0f} s per step (reliable, zero loss = bag holds every message)")
         print(f"{'target/s':>9} {'pub/s':>8} {'published':>10} {'recorded':>9} {'missing':>8} {'cpu %':>6} "
               f"{'B/msg':>6}")
-        best = 0
+        best, failed = 0, False
         for rate in rates:
             r = record_step(g, env, tmp, rate, args.step_s, f"r{rate}")
             reached = r["pub_rate_hz"] >= 0.97 * rate
@@ -126,9 +128,10 @@ def main() -> int:
             flag = "ok" if ok and reached else ("publisher too slow" if not reached else "LOSS")
             print(f"{rate:>9} {r['pub_rate_hz']:>8.0f} {r['published']:>10} {r['recorded']:>9} {r['missing']:>8} "
                   f"{r['recorder_cpu_pct']:>6.0f} {r['bytes_per_msg']:>6.0f}  {flag}", flush=True)
-            if ok and reached:
-                best = max(best, rate)
-        print(f"highest sustained zero-loss record rate: {best} msg/s (goal >= 5000: "
+            if ok and reached and not failed:
+                best = rate
+            failed = failed or not ok
+        print(f"highest sustained zero-loss record rate (every step up to it lossless): {best} msg/s (goal >= 5000: "
               f"{'met' if best >= 5000 else 'NOT met'}; ratio {best / 5000:.2f})", flush=True)
 
         mem_rate = best or rates[0]

@@ -81,6 +81,9 @@ class BagRecorder(Node):
         self.lost: dict[str, int] = {}
         self._subs: dict[str, object] = {}
         self._skipped: set[str] = set()
+        self._warned: set[str] = set()
+        self._reliability: dict[str, str] = {}
+        self._pub_counts: dict[str, int] = {}
         self._clock = self.get_clock()
         self._started = time.monotonic()
         self._closed = False
@@ -100,7 +103,10 @@ class BagRecorder(Node):
 
     def _discover(self) -> None:
         for topic, types in self.get_topic_names_and_types():
-            if topic in self._subs or topic in self._skipped or not self.options.selection.matches(topic):
+            if topic in self._subs:
+                self._check_late_publishers(topic)
+                continue
+            if topic in self._skipped or not self.options.selection.matches(topic):
                 continue
             pubs = self.get_publishers_info_by_topic(topic)
             if not pubs:
@@ -113,10 +119,27 @@ class BagRecorder(Node):
                 self._skipped.add(topic)
                 self.get_logger().error(f"not recording {topic}: {exc}")
 
+    def _check_late_publishers(self, topic: str) -> None:
+        """Warn once if a publisher that joined later is best effort while we subscribed reliable."""
+        if topic in self._warned or self._reliability.get(topic) != "reliable":
+            return
+        pubs = self.get_publishers_info_by_topic(topic)
+        if len(pubs) == self._pub_counts.get(topic, 0):
+            return
+        self._pub_counts[topic] = len(pubs)
+        if any(offered_qos(p.qos_profile).reliability.name == "BEST_EFFORT" for p in pubs):
+            self._warned.add(topic)
+            self.get_logger().warning(
+                f"a best-effort publisher joined {topic} after it was subscribed reliable; its messages are not "
+                "recorded (restart the recorder once all publishers are up)"
+            )
+
     def _subscribe(self, topic: str, msgtype: str, offered: list) -> None:
         cls = msg_class(msgtype)
         self.writer.add_topic(topic, msgtype, offered)  # UnknownTypeError if not in the typestore
         spec = recording_choice(offered, self.options.queue_depth)
+        self._reliability[topic] = spec.reliability
+        self._pub_counts[topic] = len(offered)
         self.received[topic] = 0
         self.lost[topic] = 0
 
