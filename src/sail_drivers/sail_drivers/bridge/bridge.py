@@ -69,6 +69,7 @@ class SerialBridge:
             for name, spec in ports.items()
         }
         self.handler_errors = 0
+        self._bad_reported: dict[str, int] = {}
         self._readers = [
             LinkReader(self.links[name], self._handler(name), self._on_handler_error) for name in PORTS
         ]
@@ -144,6 +145,27 @@ class SerialBridge:
         return neutral
 
     # -- status --------------------------------------------------------------------------------
+
+    def bad_input_report(self) -> str | None:
+        """A one-line summary of the bad input since the last call (None when there was none).
+
+        The node logs it at a bounded rate: malformed input is counted, logged and dropped.
+        """
+        with self._lock:
+            parts = []
+            for p in PORTS:
+                bad = self.protocol.port_counts(p)["bad"]
+                new = bad - self._bad_reported.get(p, 0)
+                if new > 0:
+                    self._bad_reported[p] = bad
+                    last = ""
+                    if p != "compass" and self.protocol.streams[p].recent_errors:
+                        last = f" (last: {self.protocol.streams[p].recent_errors[-1]})"
+                    elif p == "compass" and self.protocol.compass_errors:
+                        last = f" (last: {self.protocol.compass_errors[-1]})"
+                    parts.append(f"{p} port: {new} bad{last}")
+        return "; ".join(parts) if parts else None
+
 
     def status(self, prefix: str = "serial_bridge") -> list[PortStatus]:
         """One entry per port (good/bad/skipped sentences, link state) and one for the commands."""

@@ -24,6 +24,8 @@ from sail_msgs_py.geo import enu_to_latlon
 from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
 
+BAD_LOG_PERIOD_S = 5.0
+"""Bad serial input is logged (a summary with the last error) at most this often."""
 FIX_PAIRING_WAIT_S = 0.2
 """A /gps/fix waits this long (wall) for the /gps/vel of the same stamp, then goes with the last one."""
 
@@ -45,6 +47,7 @@ class SerialBridgeNode(Node):
         self._fix_wall_s = 0.0
         self._vel: Any = None
         self._neutral_sent = False
+        self._bad_logged_s = -BAD_LOG_PERIOD_S
         self.bridge = SerialBridge(ports, bridge_config(values), on_command=self._on_command,
                                    log=self.get_logger().info, backoff_max_s=float(values["reconnect_max_s"]))
         self._sub(topics.GPS_FIX, self._on_fix)
@@ -111,6 +114,12 @@ class SerialBridgeNode(Node):
     def _status(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
+        now = time.monotonic()
+        if now - self._bad_logged_s >= BAD_LOG_PERIOD_S:
+            report = self.bridge.bad_input_report()
+            if report:
+                self._bad_logged_s = now
+                self.get_logger().warning(f"bad serial input, counted and dropped: {report}")
         neutral = self.bridge.protocol.check_timeout(self.bridge.clock())
         if neutral is not None:
             self._on_command(neutral)
