@@ -97,3 +97,78 @@ def test_bad_input_gets_clear_errors(tmp_path) -> None:
     (tmp_path / "meta" / "meta_0.mcap").write_bytes(b"")
     with pytest.raises(CorruptBagError, match="cannot read bag"):
         open_bag(tmp_path / "meta")
+
+
+ROSBAG2_JAZZY_METADATA = """\
+rosbag2_bagfile_information:
+  version: 9
+  storage_identifier: mcap
+  duration:
+    nanoseconds: {duration}
+  starting_time:
+    nanoseconds_since_epoch: {start}
+  message_count: 55
+  topics_with_message_count:
+    - topic_metadata:
+        name: /gps/fix
+        type: sensor_msgs/msg/NavSatFix
+        serialization_format: cdr
+        offered_qos_profiles:
+          - history: keep_last
+            depth: 5
+            reliability: best_effort
+            durability: volatile
+            deadline:
+              sec: 9223372036
+              nsec: 854775807
+            lifespan:
+              sec: 9223372036
+              nsec: 854775807
+            liveliness: automatic
+            liveliness_lease_duration:
+              sec: 9223372036
+              nsec: 854775807
+            avoid_ros_namespace_conventions: false
+        type_description_hash: RIHS01_a6f5e6cd2b45b1d8b1cfd8ac0cb3ad6a0ba8ba1ccf1ccbe52bff47c7bf1b4b05
+      message_count: 50
+    - topic_metadata:
+        name: /cmd/rudder
+        type: std_msgs/msg/Float64
+        serialization_format: cdr
+        offered_qos_profiles: []
+        type_description_hash: RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2bc51fe790182a
+      message_count: 5
+  compression_format: ""
+  compression_mode: ""
+  relative_file_paths:
+    - x.mcap
+  files:
+    - path: x.mcap
+      starting_time:
+        nanoseconds_since_epoch: {start}
+      duration:
+        nanoseconds: {duration}
+      message_count: 55
+  custom_data: ~
+  ros_distro: jazzy
+"""
+
+
+def test_rosbag2_jazzy_style_metadata_over_a_foreign_mcap(tmp_path) -> None:
+    """metadata.yaml as rosbag2 (Jazzy) lays it out, beside an MCAP another tool wrote: QoS comes from it."""
+    qos_yaml = (
+        "- history: keep_last\n  depth: 5\n  reliability: best_effort\n  durability: volatile\n"
+        "  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n"
+        "    nsec: 854775807\n  liveliness: automatic\n  liveliness_lease_duration:\n    sec: 9223372036\n"
+        "    nsec: 854775807\n  avoid_ros_namespace_conventions: false"
+    )
+    path = make_handmade_mcap(tmp_path / "r2" / "x.mcap", count=50, rate_hz=10.0,
+                              channel_metadata={"/gps/fix": {"offered_qos_profiles": qos_yaml},
+                                                "/cmd/rudder": {"offered_qos_profiles": ""}})
+    (path.parent / "metadata.yaml").write_text(ROSBAG2_JAZZY_METADATA.format(start=T0, duration=4_900_000_000))
+    with open_bag(path.parent) as bag:
+        assert bag.has_metadata and bag.ros_distro == "jazzy"
+        assert bag.message_count == 55 and bag.duration_ns == 4_900_000_000
+        (qos,) = bag.topics["/gps/fix"].qos
+        assert qos.reliability.name == "BEST_EFFORT" and qos.depth == 5
+        assert [bag.deserialize(m).header.stamp.sec for m in bag.messages(["/gps/fix"])] == list(range(50))
