@@ -9,6 +9,14 @@ Discrete-event loop on the physics grid ``t_k = k * dt`` (the simulator's step):
 3. every ``trajectory_period_s`` a row goes to ``trajectory.csv`` and the run metrics are updated;
 4. the physics advances one step with the latched commands.
 
+Outputs in the run folder: ``trajectory.csv`` (:data:`~sail_bringup.engine.outputs.TRAJECTORY_COLUMNS`),
+``events.csv`` (the pilot's events: ``waypoint``, ``tack``/``jibe`` commanded, ``mode``, ``watchdog``,
+``done``; and ``tack_completed``/``jibe_completed`` seen in the physics), ``pilot_log.csv``,
+``summary.json`` (validation time and max cross-track error of each mark, distance sailed over ground,
+physical and commanded tack/jibe counts and the shortest interval between tacks, mean VMG towards the
+active mark, success by the mission's rule), ``mission.yaml`` (the mission after overrides),
+``track.png`` and ``vmg.png``.
+
 The same seed and mission give the same bytes in ``summary.json`` (no wall-clock value in it).
 Memory is flat: rows, events and the pilot's log records are streamed, plots use a bounded decimated
 copy. No rclpy import.

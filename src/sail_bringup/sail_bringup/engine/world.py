@@ -6,7 +6,6 @@ that names the mission file. No rclpy import.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -113,6 +112,4 @@ def build_world(mission: Mission, boat_index: int = 0) -> World:
         pilot = Pilot(pilot_cfg, marks, origin, port, latch, polar, start_s=0.0)
     except SailbotError as exc:
         raise MissionError(f"{src}: pilot: {exc}") from None
-    if not math.isfinite(sim.dt_s):
-        raise MissionError(f"{src}: dt_s: {sim.dt_s!r} is not finite")
     return World(mission, boat, env, sim, sensors, pilot, port, latch, polar, polar_path)
