@@ -26,7 +26,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 REPO = Path(__file__).resolve().parents[1]
 SHORT = REPO / "tests" / "data" / "graph_short.yaml"
 SAILBOT = Path(sys.executable).with_name("sailbot")
-RTF = 10.0
+RTF = 5.0
 
 
 def node_pids(run_dir: Path) -> list[int]:

@@ -30,7 +30,7 @@ guidance_node:
     # the sheet once the mission is done (eased right out) (rad); allowed: float in [0, 1.5708] rad
     sail.done_sheet_rad: 1.5707963267948966
     # ease the sheet right out while the boat must bear away by more than this (a tight sail pins the bow to the wind); None: never (rad); allowed: float in [0, 3.14159] rad or .nan (not set)
-    sail.bear_away_ease_rad: 0.3490658503988659
+    sail.bear_away_ease_rad: 0.17453292519943295
     # the bear-away assist only acts closer to the wind than this (rad); allowed: float in [0, 1.5708] rad
     sail.bear_away_max_twa_rad: 0.6981317007977318
     # kp (rad rudder per rad heading error); allowed: float in [0, 50] rad rudder per rad heading error
@@ -69,16 +69,24 @@ guidance_node:
     periods.course_s: 60.0
     # log s (s); allowed: float in [0.001, 86400] s
     periods.log_s: 5.0
+    # hold inside the circle (N fixes 10 s apart need ~50 s inside it); allowed: true or false
+    hold.enabled: true
+    # start holding once the dead-reckoned position is this deep inside the radius; allowed: float in [0.1, 1]
+    hold.entry_fraction: 0.8
+    # arriving off the wind, also wait until the boat is this fraction of the radius downwind of the mark: the round-up carries it back up; allowed: float in [0, 1]
+    hold.offwind_pass_fraction: 0.4
+    # inside this fraction of the radius, stop: luff at hold_twa, sheet eased; allowed: float in [0, 1]
+    hold.core_fraction: 0.4
+    # keep holding (creeping back) while within this multiple of the radius; allowed: float in [1, 10]
+    hold.exit_fraction: 1.5
+    # true wind angle held to stop, on the side the boat arrived on (sheet eased) (rad); allowed: float in [0, 2.0944] rad
+    hold.hold_twa_rad: 0.17453292519943295
+    # outside the core, creep back to the centre no closer to the wind than this (rad); allowed: float in [0, 1.5708] rad
+    hold.creep_twa_rad: 0.8726646259971648
+    # creeping faster than this, the sail is depowered (m/s); allowed: float in [0, 10] m/s
+    hold.creep_speed_mps: 0.8
     # select a new course as soon as a mark is validated (False: wait for the next course task, as the SeaLeon); allowed: true or false
     replan_on_waypoint: true
-    # inside the active mark's circle, luff head to wind with the sheet eased until the mark is validated (N fixes need time inside); allowed: true or false
-    hold_inside_mark: true
-    # true wind angle held (on the current side) with the sheet eased while holding: 0 = head to wind (stops a keelboat within a few lengths), 90 deg = a luffing beam reach (keeps steerage, but drifts further) (rad); allowed: float in [0, 2.0944] rad
-    hold_twa_rad: 0.0
-    # the same for a boat that arrives off the wind (|twa| > 90 deg): a full round-up takes more room than the circle has (rad); allowed: float in [0, 2.0944] rad
-    hold_offwind_twa_rad: 1.5707963267948966
-    # hold once the dead-reckoned position is this deep inside the radius; allowed: float in [0.1, 1]
-    hold_radius_fraction: 0.8
     # a tack/jibe is over once the heading is this close to the new one (rad); allowed: float in [0.0174533, 1.5708] rad
     maneuver_done_tol_rad: 0.2617993877991494
     # between GPS fixes the position is advanced by the GPS velocity for at most this long (s); allowed: float in [0, 3600] s
@@ -112,7 +120,7 @@ guidance_node:
     # maneuver done tol rad (rad); allowed: float in [0.0174533, 1.5708] rad
     layline.maneuver_done_tol_rad: 0.2617993877991494
     # stuck twa rad (rad); allowed: float in [0, 1.5708] rad
-    layline.stuck_twa_rad: 0.5235987755982988
+    layline.stuck_twa_rad: 0.6981317007977318
     # stuck speed mps (m/s); allowed: float in [0, 10] m/s
     layline.stuck_speed_mps: 0.3
     # stuck time s (s); allowed: float in [0, 3600] s
@@ -123,12 +131,18 @@ guidance_node:
     layline.recovery_time_s: 20.0
     # corridor half width m (m); allowed: float in [1, inf] m
     layline.corridor_half_width_m: .inf
+    # time constant of the drift (COG - heading) estimate; None: no course-made-good correction (s); allowed: float in [1, 3600] s or .nan (not set)
+    layline.drift_tau_s: 60.0
+    # max drift rad (rad); allowed: float in [0, 0.785398] rad
+    layline.max_drift_rad: 0.2617993877991494
+    # the drift is only learnt above this speed over ground (m/s); allowed: float in [0, 10] m/s
+    layline.drift_min_speed_mps: 0.5
     # half-width of the no-go zone around the wind direction (rad); allowed: float in [0, 1.5708] rad
     sealeon.dead_zone_rad: 0.7853981633974483
     # a running course is moved this far off dead downwind (rad); allowed: float in [0, 1.5708] rad
     sealeon.broad_reach_offset_rad: 0.17453292519943295
     # period of the timer that runs due pilot tasks (node clock) (s); allowed: float in [0.001, 10] s
-    tick_s: 0.1
+    tick_s: 0.05
     # polar for the sail controller and the strategies: a polar folder/CSV path, or a boat name (config/polars/<boat>/); empty = no polar (fallback laws); allowed: a string
     polar: ''
     # mission origin latitude (the map frame's origin) (deg); allowed: float in [-90, 90] deg

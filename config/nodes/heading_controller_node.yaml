@@ -32,4 +32,4 @@ heading_controller_node:
     # rudder s (s); allowed: float in [0.001, 3600] s
     periods.rudder_s: 1.0
     # period of the timer that runs due pilot tasks (node clock) (s); allowed: float in [0.001, 10] s
-    tick_s: 0.1
+    tick_s: 0.05

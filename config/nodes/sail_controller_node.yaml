@@ -16,7 +16,7 @@ sail_controller_node:
     # the sheet once the mission is done (eased right out) (rad); allowed: float in [0, 1.5708] rad
     sail.done_sheet_rad: 1.5707963267948966
     # ease the sheet right out while the boat must bear away by more than this (a tight sail pins the bow to the wind); None: never (rad); allowed: float in [0, 3.14159] rad or .nan (not set)
-    sail.bear_away_ease_rad: 0.3490658503988659
+    sail.bear_away_ease_rad: 0.17453292519943295
     # the bear-away assist only acts closer to the wind than this (rad); allowed: float in [0, 1.5708] rad
     sail.bear_away_max_twa_rad: 0.6981317007977318
     # 'true': estimate the true wind; 'apparent': feed the apparent wind straight to guidance as if it were true (paper 2 compares the two); allowed: one of true, apparent
@@ -32,6 +32,6 @@ sail_controller_node:
     # wind s (s); allowed: float in [0.001, 3600] s
     periods.wind_s: 5.0
     # period of the timer that runs due pilot tasks (node clock) (s); allowed: float in [0.001, 10] s
-    tick_s: 0.1
+    tick_s: 0.05
     # polar for the sail controller and the strategies: a polar folder/CSV path, or a boat name (config/polars/<boat>/); empty = no polar (fallback laws); allowed: a string
     polar: ''

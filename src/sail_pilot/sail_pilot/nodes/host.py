@@ -25,7 +25,7 @@ from sail_pilot.errors import PilotConfigError
 from sail_pilot.polar import Polar
 
 HOST_SPECS = [
-    ParamSpec("tick_s", 0.1, "period of the timer that runs due pilot tasks (node clock)", "s", 0.001, 10.0),
+    ParamSpec("tick_s", 0.05, "period of the timer that runs due pilot tasks (node clock)", "s", 0.001, 10.0),
     ParamSpec("polar", "", "polar for the sail controller and the strategies: a polar folder/CSV path, or a "
                            "boat name (config/polars/<boat>/); empty = no polar (fallback laws)"),
 ]
