@@ -216,3 +216,23 @@ def test_layline_tack_timeout_goes_to_recovery() -> None:
     d = s.monitor(sit(t=41.0, yaw_deg=55.0, sog=1.0, wind_from_deg=60.0))  # never got through the wind
     assert (d.mode, d.reason) == ("recovery", "tack timeout")
     assert yaw_deg(d) == -30.0  # still on port (twa +5): bear away to a beam reach, 60 - 90
+
+
+def test_layline_uses_the_course_made_good() -> None:
+    s = get_strategy("layline", {"drift_tau_s": 1.0})
+    # port tack, the ground track 6 deg to the right of the bow (leeway and current)
+    for t in range(0, 30):
+        d = s.monitor(sit(t=float(t), yaw_deg=45.0, cog_deg=39.0))
+    assert math.degrees(s.drift_rad) == pytest.approx(-6.0, abs=0.01)
+    # 48.3 deg off the wind would be past the heading layline (45 + 3), not past the ground one (51 + 3)
+    d = s.monitor(sit(t=30.0, e=650.0, n=420.0, yaw_deg=45.0, cog_deg=39.0))
+    assert d.maneuver is None
+    d = s.monitor(sit(t=31.0, e=800.0, n=460.4, yaw_deg=45.0, cog_deg=39.0))  # 56 deg off: tack
+    bearing = math.degrees(math.atan2(539.6, -800.0))
+    assert d.maneuver == "tack" and yaw_deg(d) == pytest.approx(bearing - 6.0, abs=0.01)  # bow up by the drift
+    assert math.degrees(s.drift_rad) == pytest.approx(6.0, abs=0.01)  # mirrored for starboard
+    off = get_strategy("layline", {"drift_tau_s": None})
+    for t in range(0, 30):
+        off.monitor(sit(t=float(t), yaw_deg=45.0, cog_deg=39.0))
+    assert off.drift_rad == 0.0
+    assert off.monitor(sit(t=30.0, e=650.0, n=420.0, yaw_deg=45.0, cog_deg=39.0)).maneuver == "tack"

@@ -22,13 +22,15 @@ Rules, in order of priority:
    is commanded, the new side's heading is held until the boat is on the new
    side within ``maneuver_done_tol`` of it (or rule 1's timeout).
 3. **Direct as soon as possible**: when the mark is outside both no-go zones
-   (``beat <= a <= run``) on the current side, steer straight at it (mode
-   ``direct``). This is paper 2's proposed improvement: no waiting for the next
-   course refresh.
+   over ground (``beat_g <= a <= run_g``) on the current side, steer for it
+   (mode ``direct``), heading up by the drift so that the course over ground,
+   not the bow, points at the mark. This is paper 2's proposed improvement: no
+   waiting for the next course refresh.
 4. **Tack/jibe on the layline**: when the mark is sailable only on the other
-   side and clearly past that side's layline (``a >= beat + tack_hysteresis``
-   and ``a <= run - tack_hysteresis``), tack or jibe onto it; the shortest turn
-   decides which (through the wind: tack; through dead downwind: jibe).
+   side and clearly past that side's layline over ground (``a >= beat_g +
+   tack_hysteresis`` and ``a <= run_g - tack_hysteresis``), tack or jibe onto
+   it; the shortest turn decides which (through the wind: tack; through dead
+   downwind: jibe).
 5. **Hold**: otherwise sail close-hauled (``side * beat``, mode ``upwind``) or
    at the best running angle (``side * run``, mode ``downwind``) on the
    current side, i.e. one board to the layline, not a zig-zag.
@@ -37,6 +39,13 @@ Rules, in order of priority:
    lifted by as much).
 7. **Corridor**: if ``|cross-track| > corridor_half_width`` and the current side
    leads further out, change side.
+
+Course made good: the drift ``wrap(cog - yaw)`` (leeway and current) is
+low-passed (``drift_tau_s``) while the boat sails steadily above
+``drift_min_speed_mps``; the ground angles are ``beat_g = beat - side * drift``
+and ``run_g = run - side * drift``, and the other side's drift is taken as the
+mirror image (leeway flips; the current's share is not separated without a
+speed-through-water reading).
 
 Anti-chattering: every side change (rules 4, 6, 7) waits for
 ``min_tack_interval`` after the previous maneuver or recovery; the layline
@@ -87,6 +96,12 @@ class LaylineParams(Validated):
     recovery_twa_rad: float = param(90 * DEG, lo=45 * DEG, hi=150 * DEG, unit="rad")
     recovery_time_s: float = param(20.0, lo=0.0, hi=3600.0, unit="s")
     corridor_half_width_m: float = param(math.inf, lo=1.0, hi=math.inf, unit="m")
+    drift_tau_s: float | None = param(60.0, lo=1.0, hi=3600.0, optional=True, unit="s",
+                                      doc="time constant of the drift (COG - heading) estimate; None: no "
+                                          "course-made-good correction")
+    max_drift_rad: float = param(15 * DEG, lo=0.0, hi=45 * DEG, unit="rad")
+    drift_min_speed_mps: float = param(0.5, lo=0.0, hi=10.0, unit="m/s",
+                                       doc="the drift is only learnt above this speed over ground")
 
 
 @dataclass
@@ -117,6 +132,8 @@ class LaylineStrategy(StrategyBase):
         self.recovery_side = 0
         self.wind_ref_rad: float | None = None
         self.maneuver_times_s: list[float] = []
+        self.drift_rad = 0.0
+        self._drift_stamp_s: float | None = None
 
     def new_leg(self, stamp_s: float) -> None:
         """A new leg: a stop while held inside the mark is not being stuck, and no maneuver is pending.
@@ -151,6 +168,7 @@ class LaylineStrategy(StrategyBase):
                 return self._recovering(sit)
             self.recovery_until_s = None
             self.side = side_of(sit.twa_rad, self.recovery_side)
+            self.drift_rad = 0.0
             self.last_maneuver_s = t
             self.wind_ref_rad = sit.wind_from_enu_rad
         if self.maneuver is None and abs(sit.twa_rad) < p.stuck_twa_rad and sit.sog_mps < p.stuck_speed_mps:
@@ -171,18 +189,23 @@ class LaylineStrategy(StrategyBase):
                 self.stuck_since_s = None  # a boat slowed by its tack gets a fresh stuck timer
             elif t - m.start_s > p.tack_timeout_s:
                 return self._start_recovery(sit, f"{m.kind} timeout")
+        self._learn_drift(sit)
         twa_b = sit.twa_of(sit.bearing_rad)
         a, side_b = abs(twa_b), side_of(twa_b, self.side)
         can_turn = self.maneuver is None and t - self.last_maneuver_s >= p.min_tack_interval_s
-        sailable = beat <= a <= run
-        # 3. direct on the current side
+        # the angles the boat makes good over ground (leeway and current push it to leeward)
+        beat_g = min(max(beat - self.side * self.drift_rad, 1 * DEG), math.pi / 2)
+        run_g = max(run - self.side * self.drift_rad, beat_g + 1 * DEG)
+        sailable = beat_g <= a <= run_g
+        # 3. direct on the current side: steer so that the course over ground points at the mark
         if sailable and side_b == self.side:
-            return self._sail(sit, sit.bearing_rad, "direct", "mark sailable")
-        # 4. the layline of the other side
-        if sailable and can_turn and beat + p.tack_hysteresis_rad <= a <= run - p.tack_hysteresis_rad:
-            return self._switch(sit, sit.bearing_rad, "layline")
+            return self._sail(sit, self._clamped(sit, sit.bearing_rad - self.drift_rad, beat), "direct",
+                              "mark sailable")
+        # 4. the layline of the other side (its drift taken as the mirror of this side's)
+        if sailable and can_turn and beat_g + p.tack_hysteresis_rad <= a <= run_g - p.tack_hysteresis_rad:
+            return self._switch(sit, self._clamped(sit, sit.bearing_rad + self.drift_rad, beat), "layline")
         # 5. hold the best angle on the current side
-        upwind = a < math.pi / 2 if sailable else a < beat
+        upwind = a < math.pi / 2 if sailable else a < beat_g
         hold_twa = self.side * (beat if upwind else run)
         if can_turn and upwind and p.header_shift_rad is not None:  # 6. header
             shift = wrap_pi(sit.wind_from_enu_rad - self.wind_ref_rad)
@@ -194,6 +217,22 @@ class LaylineStrategy(StrategyBase):
             if abs(xte) > p.corridor_half_width_m and xte * lat > 0.0:
                 return self._switch(sit, sit.heading_for_twa(-hold_twa), "corridor")
         return self._sail(sit, sit.heading_for_twa(hold_twa), "upwind" if upwind else "downwind", "hold")
+
+    def _learn_drift(self, sit: Situation) -> None:
+        """Low-pass ``wrap(cog - yaw)`` while sailing steadily on one side (not in a maneuver or recovery)."""
+        p = self.params
+        dt = 0.0 if self._drift_stamp_s is None else sit.stamp_s - self._drift_stamp_s
+        self._drift_stamp_s = sit.stamp_s
+        if p.drift_tau_s is None or self.maneuver is not None or sit.sog_mps < p.drift_min_speed_mps or dt <= 0:
+            return
+        measured = min(max(wrap_pi(sit.cog_enu_rad - sit.yaw_enu_rad), -p.max_drift_rad), p.max_drift_rad)
+        self.drift_rad += (1.0 - math.exp(-dt / p.drift_tau_s)) * (measured - self.drift_rad)
+
+    @staticmethod
+    def _clamped(sit: Situation, yaw: float, beat: float) -> float:
+        """``yaw``, but no closer to the wind than ``beat`` on its side."""
+        twa = sit.twa_of(yaw)
+        return yaw if abs(twa) >= beat else sit.heading_for_twa(side_of(twa) * beat)
 
     def _label(self, sit: Situation, raw: str) -> str:
         """Mode label with hysteresis between upwind/downwind and direct."""
@@ -216,6 +255,7 @@ class LaylineStrategy(StrategyBase):
         ref = self.last.desired_yaw_enu_rad if self.last is not None else sit.yaw_enu_rad
         kind = maneuver_between(sit.twa_of(ref), sit.twa_of(yaw)) or "tack"
         self.side = new_side
+        self.drift_rad = -self.drift_rad  # leeway mirrors on the new side
         self.maneuver = _Maneuver(kind, sit.stamp_s, new_side)
         self.last_maneuver_s = sit.stamp_s
         self.maneuver_times_s.append(sit.stamp_s)
