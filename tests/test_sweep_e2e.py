@@ -8,6 +8,7 @@ import importlib.util
 from pathlib import Path
 
 import pytest
+import yaml
 
 from sail_bringup.cli.main import main
 
@@ -15,11 +16,11 @@ needs_engine = pytest.mark.skipif(importlib.util.find_spec("sail_bringup.engine.
                                   reason="the in-process engine has not landed yet")
 
 REPO = Path(__file__).resolve().parents[1]
-SHORT_S = 150.0
+SHORT_S = 120.0
 
 
-def _sweep(out: Path, *extra: str) -> int:
-    return main(["sweep", "compass_period", "--out", str(out), "--jobs", "2", "--seeds", "1-2",
+def _sweep(exp: Path, out: Path, *extra: str) -> int:
+    return main(["sweep", str(exp), "--out", str(out), "--jobs", "2", "--seeds", "1-2",
                  "--set", f"duration_s={SHORT_S}", "--no-progress", *extra])
 
 
@@ -28,33 +29,37 @@ def _rows(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
+@pytest.mark.slow
 @needs_engine
 def test_sweep_cli_jobs2_is_deterministic(tmp_path: Path, capsys) -> None:
     if not (REPO / "config" / "missions" / "default.yaml").is_file():
         pytest.skip("config/missions/default.yaml has not landed yet")
-    assert _sweep(tmp_path / "a") == 0
+    # the shipped compass experiment, cut to two settings so the suite stays short
+    exp = yaml.safe_load((REPO / "config" / "experiments" / "compass_period.yaml").read_text())
+    exp["grid"]["pilot.periods.compass_s"] = [0.5, 5.0]
+    (tmp_path / "cp.yaml").write_text(yaml.safe_dump(exp))
+    assert _sweep(tmp_path / "cp.yaml", tmp_path / "a") == 0
     printed = capsys.readouterr().out
-    assert "compass_period: 10 runs (10 completed, 0 failed)" in printed and "| compass period (s) |" in printed
+    assert "compass_period: 4 runs (4 completed, 0 failed)" in printed and "| compass period (s) |" in printed
     rows = _rows(tmp_path / "a" / "results.csv")
-    assert len(rows) == 10 and [r["pilot.periods.compass_s"] for r in rows[::2]] == ["0.5", "1", "2", "4", "5"]
+    assert [(r["pilot.periods.compass_s"], r["seed"]) for r in rows] == [("0.5", "1"), ("0.5", "2"), ("5", "1"),
+                                                                         ("5", "2")]
     for r in rows:
         assert r["status"] == "ok" and r["error"] == ""
         assert 0.0 < float(r["sim_time_s"]) <= SHORT_S + 1e-6
         # a real boat moved: at most hull speed (~3.5 m/s for the First Class 8) over the run
         assert 20.0 < float(r["distance_m"]) < 4.0 * float(r["sim_time_s"])
-    for run in ("s00-r00", "s04-r01"):
+    for run in ("s00-r00", "s01-r01"):
         d = tmp_path / "a" / "runs" / run
         assert (d / "trajectory.csv").is_file() and (d / "summary.json").is_file() and (d / "mission.yaml").is_file()
     for png in ("trajectories.png", "vmg.png"):
         assert 5_000 < (tmp_path / "a" / png).stat().st_size < 200_000
-    assert _sweep(tmp_path / "b", "--no-plots") == 0
+    assert _sweep(tmp_path / "cp.yaml", tmp_path / "b", "--no-plots") == 0
     assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
 
 
 def test_sweep_cli_bad_input_exits_2_before_running(tmp_path: Path, capsys) -> None:
     import sys
-
-    import yaml
 
     sys.path.insert(0, str(REPO / "src" / "sail_bringup" / "test"))
     from sweep_fakes import tiny_mission
