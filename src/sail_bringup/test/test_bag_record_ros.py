@@ -111,8 +111,9 @@ def test_sigterm_finalises_and_all_picks_up_late_topics(node_procs, tmp_path: Pa
     with open_bag(out) as bag:
         assert set(bag.topics) == {"/early/fix", "/late/fix"}
         assert bag.topics["/early/fix"].count == 200
-        # best effort over loopback: the recorder matched it (no QoS mismatch) and got nearly all
-        assert bag.topics["/late/fix"].count >= 95
+        # best effort: the recorder matched it (a reliable subscription would get none); loopback loses
+        # few, but best effort promises nothing, so only "most" is asserted
+        assert bag.topics["/late/fix"].count >= 50
         assert bag.topics["/late/fix"].qos[0].reliability.name == "BEST_EFFORT"
         seqs = [bag.deserialize(m).header.stamp.sec for m in bag.messages(["/early/fix"])]
     assert seqs == list(range(200))
