@@ -20,9 +20,24 @@ def test_noise_free_reading_is_the_truth_and_gravity_points_up() -> None:
                         pitch_rate_radps=0.02, yaw_rate_radps=0.03)
     r = imu.sample(truth)
     assert (r.yaw_enu_rad, r.roll_rad, r.pitch_rad) == pytest.approx((1.0, 0.1, -0.05))
-    assert r.gyro_flu_radps == pytest.approx((0.01, 0.02, 0.03))
+    assert r.gyro_flu_radps == pytest.approx(truth.body_rates_flu())
+    assert r.gyro_flu_radps == pytest.approx((0.01, 0.02, 0.03), abs=0.004)  # small angles: nearly the rates
     level = specific_force_flu(TruthSample(0.0, 0.0, 0.0, 0.0))
     assert level == pytest.approx((0.0, 0.0, STANDARD_GRAVITY_MPS2))
+
+
+def test_body_rates_of_a_heeled_yawing_boat() -> None:
+    heel = math.radians(25.0)
+    level = TruthSample(0.0, 0.0, 0.0, 0.0, roll_rate_radps=0.1, pitch_rate_radps=0.2, yaw_rate_radps=0.3)
+    assert level.body_rates_flu() == pytest.approx((0.1, 0.2, 0.3))
+    # yawing about the vertical while heeled: the body sees part of it about its own y axis
+    t = TruthSample(0.0, 0.0, 0.0, 0.0, roll_rad=heel, yaw_rate_radps=0.2)
+    assert t.body_rates_flu() == pytest.approx((0.0, 0.2 * math.sin(heel), 0.2 * math.cos(heel)))
+    # the magnitude of the rotation does not depend on the axes it is written in
+    t = TruthSample(0.0, 0.0, 0.0, 0.0, roll_rad=0.3, pitch_rad=0.2, roll_rate_radps=0.05, yaw_rate_radps=0.2)
+    p, q, r = t.body_rates_flu()
+    # |omega|^2 for ZYX Euler rates: phi'^2 + theta'^2 + psi'^2 - 2 phi' psi' sin(theta)
+    assert p * p + q * q + r * r == pytest.approx(0.05**2 + 0.2**2 - 2 * 0.05 * 0.2 * math.sin(0.2))
 
 
 def test_heel_moves_gravity_into_the_body_y_axis() -> None:

@@ -3,7 +3,8 @@
 - Heading: true ENU yaw + a bias (fixed ``heading_bias_rad`` plus an optional random walk of
   ``heading_bias_walk_radps`` per sqrt(s), as soft-iron drift) + white noise ``heading_sigma_rad``.
 - Roll and pitch: truth + white noise ``attitude_sigma_rad``.
-- Gyro: body rates (p, q, r) + a fixed bias + white noise, rad/s, FLU.
+- Gyro: body angular velocity (p, q, r) (:meth:`TruthSample.body_rates_flu`) + a fixed bias + white
+  noise, rad/s, FLU.
 - Accelerometer: the specific force f = R_level->body (a + g z_up), m/s^2, FLU, + white noise.
   At rest and level it reads (0, 0, +g).
 
@@ -116,11 +117,8 @@ class ImuEmulator:
         pitch = truth.pitch_rad + cfg.attitude_sigma_rad * float(n[2])
         bx, by, bz = cfg.gyro_bias_flu_radps
         gs = cfg.gyro_sigma_radps
-        gyro = (
-            truth.roll_rate_radps + bx + gs * float(n[3]),
-            truth.pitch_rate_radps + by + gs * float(n[4]),
-            truth.yaw_rate_radps + bz + gs * float(n[5]),
-        )
+        wp, wq, wr = truth.body_rates_flu()
+        gyro = (wp + bx + gs * float(n[3]), wq + by + gs * float(n[4]), wr + bz + gs * float(n[5]))
         fx, fy, fz = specific_force_flu(truth, cfg.gravity_mps2)
         a_s = cfg.accel_sigma_mps2
         accel = (fx + a_s * float(n[6]), fy + a_s * float(n[7]), fz + a_s * float(n[8]))

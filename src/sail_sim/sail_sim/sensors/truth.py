@@ -8,7 +8,9 @@ Frames and units (DESIGN section 3):
   horizontal; the yaw-only frame of a 3/4-DOF model), m/s: ``u/v_water`` through the water,
   ``u/v_ground`` over ground (through the water plus the current);
 - ``roll_rad`` (heel, positive = starboard side down, REP-103) and ``pitch_rad`` (positive = bow down);
-- rates ``roll_rate_radps``, ``pitch_rate_radps``, ``yaw_rate_radps`` are the body angular velocity (p, q, r);
+- rates ``roll_rate_radps``, ``pitch_rate_radps``, ``yaw_rate_radps`` are the Euler-angle rates
+  (d roll/dt, d pitch/dt, d yaw/dt: the yaw rate is about the vertical, as a 3/4-DOF model gives it);
+  :meth:`TruthSample.body_rates_flu` turns them into the body angular velocity (p, q, r) a gyro sees;
 - ``accel_flu_mps2``: acceleration of the centre of mass over ground in level FLU axes, m/s^2,
   *without* gravity (the IMU emulator adds the specific-force term);
 - ``true_wind_enu_mps`` and ``current_enu_mps``: velocity vectors (where the air / water goes), ENU, m/s.
@@ -52,6 +54,17 @@ class TruthSample:
     def vel_ground_enu_mps(self) -> tuple[float, float]:
         """Velocity over ground (east, north), m/s."""
         return body_to_world_enu(self.u_ground_mps, self.v_ground_mps, self.yaw_enu_rad)
+
+    def body_rates_flu(self) -> tuple[float, float, float]:
+        """Angular velocity in the (heeled) body frame FLU, rad/s, from the Euler-angle rates.
+
+        For roll phi, pitch theta (ZYX Euler angles): p = phi' - psi' sin(theta),
+        q = theta' cos(phi) + psi' sin(phi) cos(theta), r = -theta' sin(phi) + psi' cos(phi) cos(theta).
+        """
+        sphi, cphi = math.sin(self.roll_rad), math.cos(self.roll_rad)
+        sth, cth = math.sin(self.pitch_rad), math.cos(self.pitch_rad)
+        d_phi, d_th, d_psi = self.roll_rate_radps, self.pitch_rate_radps, self.yaw_rate_radps
+        return (d_phi - d_psi * sth, d_th * cphi + d_psi * sphi * cth, -d_th * sphi + d_psi * cphi * cth)
 
     @property
     def sog_mps(self) -> float:

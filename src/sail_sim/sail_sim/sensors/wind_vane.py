@@ -6,9 +6,10 @@ The air velocity relative to the vane is
     v_rel = R_level->body (W_true - V_cm_over_ground) - omega x r_mast
 
 with the true wind W and the boat's velocity over ground in level axes (after the yaw rotation),
-omega = (p, q, r) the body rates (the yaw-rate term r x_mast and the rolling term -p z_mast are what
-a masthead sensor adds to the classic "true minus boat velocity" triangle), and R the roll/pitch
-rotation (heel tilts the vane, whose plane then sees ``cos(heel)`` of the cross flow). The vane
+omega = (p, q, r) the body angular velocity (:meth:`TruthSample.body_rates_flu`: the yaw-rate term
+r x_mast, the rolling term -p z_mast and, heeled, the yaw rate swinging the tilted mast fore and aft
+are what a masthead sensor adds to the classic "true minus boat velocity" triangle), and R the
+roll/pitch rotation (heel tilts the vane, whose plane then sees ``cos(heel)`` of the cross flow). The vane
 reports the horizontal (x, y) body components as ``WindReading`` (AWA counter-clockwise from the bow,
 where the wind comes FROM; AWS m/s), with white noise on the angle and the speed and a fixed mounting
 offset. No rclpy import.
@@ -73,8 +74,8 @@ def apparent_wind_flu(truth: TruthSample, masthead_x_m: float, masthead_z_m: flo
         lx, lz = cp * lx - sp * lz, sp * lx + cp * lz  # Ry(pitch)^T
         cr, sr = math.cos(truth.roll_rad), math.sin(truth.roll_rad)
         ly, lz = cr * ly + sr * lz, -sr * ly + cr * lz  # Rx(roll)^T
-    p, q, r = truth.roll_rate_radps, truth.pitch_rate_radps, truth.yaw_rate_radps
-    # masthead velocity from rotation: omega x (x_m, 0, z_m)
+    p, q, r = truth.body_rates_flu() if heel else (truth.roll_rate_radps, 0.0, truth.yaw_rate_radps)
+    # masthead velocity from rotation: omega x (x_m, 0, z_m), omega in body axes
     mx, my, mz = q * masthead_z_m, r * masthead_x_m - p * masthead_z_m, -q * masthead_x_m
     return lx - mx, ly - my, lz - mz
 
