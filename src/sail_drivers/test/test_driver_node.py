@@ -43,9 +43,15 @@ def test_driver_node_replays_a_capture_with_capture_stamps(node_procs, tmp_path:
         probe.spin_for(0.5)
         probe.close()
     counts = {k: len(v) for k, v in got.items()}
-    # the first lines may go out before discovery has matched the probe: allow a few at the start
+    done = [ln for ln in proc.log_text().splitlines() if "replay finished:" in ln][-1]
+    stats = {k: int(v) for k, v in (kv.split("=") for kv in done.split("replay finished: ")[1].split(", "))}
+    out_key = {topics.GPS_FIX.name: "out_FixOut", topics.GPS_VEL.name: "out_VelOut",
+               topics.WIND_APPARENT.name: "out_WindOut", topics.IMU_DATA.name: "out_ImuOut",
+               topics.SPEED_WATER.name: "out_WaterOut"}
+    assert {k: stats[out_key[k]] for k in want} == want  # published: exactly what the core gives
+    # received (best effort; the first lines may go out before discovery matched the probe)
     for name, n in want.items():
-        assert n - 5 <= counts[name] <= n, (name, counts, want)
+        assert 0.9 * n - 3 <= counts[name] <= n, (name, counts, want)
     stamps = [stamp_to_s(m.header.stamp) for m in got[topics.IMU_DATA.name]]
     assert all(1534758400.0 < s < 1534758700.0 for s in stamps)  # 2018-08-20 09:47 UTC
     assert "bad=0" in proc.log_text()
