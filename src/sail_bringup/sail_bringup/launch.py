@@ -22,6 +22,7 @@ from typing import Any
 from sail_bringup.errors import BringupError
 from sail_msgs_py.params import params_yaml
 from sail_msgs_py.procs import NodeProcess, ProcessGroup, ros_env
+from sail_msgs_py.rosutil import READY_PATTERN
 
 
 class NodeDiedError(BringupError):
@@ -46,8 +47,14 @@ class NodeSpec:
     namespace: str = ""
     remaps: Mapping[str, str] = field(default_factory=dict)
     extra_args: Sequence[str] = ()
+    ros: bool = True
+    """A ROS node (gets ``--ros-args`` and a parameter file); False for a plain process (the virtual MCU)."""
+    ready_pattern: str = READY_PATTERN
+    """Regex of the log line that says the process is ready."""
 
     def ros_args(self, params_file: Path) -> list[str]:
+        if not self.ros:
+            return list(self.extra_args)
         args = ["--ros-args", "--params-file", str(params_file), "-r", f"__node:={self.name}"]
         if self.namespace:
             args += ["-r", f"__ns:={self.namespace}"]
@@ -86,6 +93,8 @@ class GraphLaunch:
         out: dict[str, Path] = {}
         self.params_dir().mkdir(parents=True, exist_ok=True)
         for s in self.specs:
+            if not s.ros:
+                continue
             values = dict(s.params)
             values["use_sim_time"] = self.use_sim_time
             path = self.params_dir() / f"{s.name}.yaml"
@@ -103,7 +112,8 @@ class GraphLaunch:
         for s in self.specs:
             if (names is not None and s.name not in names) or s.name in self.procs:
                 continue
-            self.procs[s.name] = self.group.start_python(s.name, s.module, s.ros_args(files[s.name]), env=self.env)
+            args = s.ros_args(files[s.name]) if s.ros else list(s.extra_args)
+            self.procs[s.name] = self.group.start_python(s.name, s.module, args, env=self.env)
 
     def check_alive(self) -> None:
         """Raise :class:`NodeDiedError` for the first node that has exited."""

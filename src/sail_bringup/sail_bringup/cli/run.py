@@ -15,6 +15,8 @@ NAME = "run"
 HELP = "sail a mission (in-process engine, deterministic for a seed) and write its trajectory, events and plots"
 
 EXIT_MISSION_FAILED = 1
+DEFAULT_RTF = 10.0
+"""Graph engine default: what the whole graph (recorder included) keeps up with on a 2-core laptop."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,8 +42,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--full-duration", action="store_true",
                         help="sail on until the mission duration even after the last mark")
     graph = parser.add_argument_group("graph engine (separate node processes over DDS)")
-    graph.add_argument("--rtf", metavar="X", type=float, default=50.0,
-                       help="real-time factor: simulated seconds per wall second (default 50)")
+    graph.add_argument("--rtf", metavar="X", type=float, default=None,
+                       help=f"real-time factor: simulated seconds per wall second (default {DEFAULT_RTF:g}; "
+                            "1 with a physical microcontroller)")
+    graph.add_argument("--hil", metavar="SPEC", default=None,
+                       help="put a microcontroller in the loop instead of the pilot nodes: 'virtual' (the virtual "
+                            "MCU on pty cables) or gps=DEV,wind=DEV,compass=DEV (a physical one, real time only)")
+    graph.add_argument("--hil-baud", metavar="BAUD", type=int, default=4800,
+                       help="baud rate of the three HIL serial lines (default 4800)")
     rec = graph.add_mutually_exclusive_group()
     rec.add_argument("--record", metavar="DIR", type=Path, default=None,
                      help="bag folder (default: <out>/bag)")
@@ -57,14 +65,23 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--trajectory-period {args.trajectory_period!r} must be > 0 s")
     if args.seed is not None and args.seed < 0:
         raise UsageError(f"--seed {args.seed!r} must be >= 0")
-    if not (0.01 <= args.rtf <= 10000.0):
+    if args.rtf is not None and not (0.01 <= args.rtf <= 10000.0):
         raise UsageError(f"--rtf {args.rtf!r} is out of range; allowed: 0.01 to 10000")
+    hil = None
+    rtf = DEFAULT_RTF if args.rtf is None else args.rtf
+    if args.hil is not None:
+        from sail_bringup.graph.hil import hil_real_time_factor, parse_hil
+
+        if args.engine != "graph":
+            raise UsageError(f"--hil needs --engine graph (got --engine {args.engine})")
+        hil = parse_hil(args.hil, args.hil_baud)
+        rtf = hil_real_time_factor(hil, args.rtf, DEFAULT_RTF)
     mission = load_mission(args.mission, args.overrides, pilot=args.pilot, seed=args.seed)
     out = args.out if args.out is not None else Path("bags") / mission.name
     engine = get_engine(args.engine)
     options = RunOptions(progress=not args.no_progress, trajectory_period_s=args.trajectory_period,
                          plots=not args.no_plots, stop_when_done=not args.full_duration,
-                         real_time_factor=args.rtf, record=not args.no_record, bag_dir=args.record)
+                         real_time_factor=rtf, record=not args.no_record, bag_dir=args.record, hil=hil)
     result = engine(mission, out, options)
     s = result.summary
     marks = ", ".join(

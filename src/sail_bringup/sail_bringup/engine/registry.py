@@ -43,6 +43,8 @@ class RunOptions:
     """Graph engine: record a bag of every topic."""
     bag_dir: Path | None = None
     """Graph engine: where the bag goes (default: ``<out>/bag``)."""
+    hil: Any = None
+    """Graph engine: a :class:`sail_bringup.graph.hil.HilSetup` (a microcontroller is the pilot), or None."""
 
 
 @dataclass

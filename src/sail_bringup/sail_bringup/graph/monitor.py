@@ -1,5 +1,9 @@
 """The launcher's eye on a running graph: an in-process rclpy node that watches the mission.
 
+With a microcontroller as the pilot (HIL) there is no guidance_node to report
+validations, so a referee applies the mission's waypoint rule to the emulated
+``/gps/fix`` (the fixes the MCU is sent).
+
 It follows ``/clock`` (simulated time), ``/pilot/mode``, ``/pilot/status``
 (validation times, tacks and jibes as guidance_node reports them) and the
 ground truth ``/sim/odom`` + ``/sim/true_wind`` (distance sailed, VMG, speed,
@@ -26,16 +30,18 @@ TRAJECTORY_PERIOD_S = 1.0
 class GraphMonitor:
     """See the module docstring. Create inside a :func:`sail_msgs_py.rosutil.ros_session`."""
 
-    def __init__(self, marks: Sequence[tuple[float, float]], namespace: str = "") -> None:
+    def __init__(self, marks: Sequence[tuple[float, float]], namespace: str = "", referee: Any = None,
+                 origin: Any = None) -> None:
         self.probe = Probe("sailbot_run_monitor")
         self.ns = namespace.strip("/")
         self.marks = list(marks)
         self.sim_time_s = 0.0
-        self.mode = "init"
+        self.mode = "init" if referee is None else "mcu"
         self.status: dict[str, str] = {}
         self.validated: list[float | None] = [None] * len(marks)
         self.metrics = RunMetrics()
         self.true_wind: tuple[float, float] = (0.0, 0.0)
+        self.position_enu_m: tuple[float, float] | None = None
         self._next_row_s = 0.0
         node = self.probe.node
         sub = self._subscribe
@@ -44,6 +50,9 @@ class GraphMonitor:
         sub(topics.PILOT_STATUS, self._on_status)
         sub(topics.SIM_TRUE_WIND, lambda m: setattr(self, "true_wind", (m.vector.x, m.vector.y)))
         sub(topics.SIM_ODOM, self._on_odom)
+        self.referee, self.origin = referee, origin
+        if referee is not None:
+            sub(topics.GPS_FIX, self._on_fix)
         self.node = node
 
     def name(self, topic: topics.Topic) -> str:
@@ -52,7 +61,18 @@ class GraphMonitor:
     def _subscribe(self, topic: topics.Topic, cb: Any) -> None:
         self.probe.node.create_subscription(topic.msg_class(), self.name(topic), cb, topic.qos.to_rclpy())
 
+    def _on_fix(self, msg: Any) -> None:
+        """Referee (HIL: the pilot is a microcontroller): the mission's waypoint rule on the emulated fixes."""
+        fix = msgconv.gps_reading_from_msgs(msg)
+        if not fix.valid:
+            return
+        ev = self.referee.update(fix.stamp_s, *self.origin.to_enu(fix.lat_deg, fix.lon_deg))
+        if ev is not None:
+            self.validated[ev.index] = ev.stamp_s
+
     def _on_status(self, msg: Any) -> None:
+        if self.referee is not None:
+            return
         for st in msg.status:
             if st.name != "guidance":
                 continue
@@ -77,6 +97,7 @@ class GraphMonitor:
             vmg = vmg_towards(p.x, p.y, ve, vn, *self.marks[active])[1]
         twa = wrap_pi(math.atan2(-self.true_wind[1], -self.true_wind[0]) - yaw)
         self.metrics.update(t, p.x, p.y, math.hypot(ve, vn), vmg, twa)
+        self.position_enu_m = (float(p.x), float(p.y))
 
     @property
     def active_index(self) -> int | None:
@@ -84,6 +105,14 @@ class GraphMonitor:
             if v is None:
                 return i
         return None
+
+    @property
+    def distance_to_active_m(self) -> float:
+        """Ground-truth distance from the boat to the active mark, m (NaN before the first odometry)."""
+        i, pos = self.active_index, self.position_enu_m
+        if i is None or pos is None:
+            return math.nan
+        return math.hypot(self.marks[i][0] - pos[0], self.marks[i][1] - pos[1])
 
     @property
     def done(self) -> bool:

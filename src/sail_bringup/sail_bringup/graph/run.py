@@ -12,9 +12,11 @@ A node that dies stops everything; the error names it and shows its last log lin
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -24,12 +26,13 @@ from sail_bringup.engine.outputs import write_summary
 from sail_bringup.engine.registry import RunOptions, RunResult
 from sail_bringup.engine.world import build_world
 from sail_bringup.errors import BringupError
+from sail_bringup.graph.hil import BRIDGE, MCU, HilSetup, hil_links, hil_specs
 from sail_bringup.graph.monitor import GraphMonitor
 from sail_bringup.graph.specs import PILOT_NODES, RECORDER, SENSOR_NODES, graph_specs, recorder_spec
 from sail_bringup.launch import GraphLaunch, NodeDiedError, NodeSpec
 from sail_bringup.mission import Mission, Outcome
 from sail_msgs_py import topics
-from sail_msgs_py.rosutil import READY_PATTERN, ros_session
+from sail_msgs_py.rosutil import ros_session
 
 POLL_S = 0.05
 
@@ -49,16 +52,18 @@ class GraphOptions:
     """Start the pilot nodes (False when a microcontroller is the pilot)."""
     wall_timeout_s: float | None = None
     """Give up (error) when the run takes longer than this in wall time (None: duration / rtf * 3 + 120)."""
+    hil: HilSetup | None = None
+    """A microcontroller in the loop (through serial_bridge_node) instead of the pilot nodes."""
 
 
-def _expected_links(record: bool, pilot: bool, extra: tuple[NodeSpec, ...]) -> list[tuple[Any, list[str], list[str]]]:
+def _expected_links(record: bool, pilot: bool, extra: Sequence[NodeSpec]) -> list[tuple[Any, list[str], list[str]]]:
     rec = [RECORDER] if record else []
     sensors = list(SENSOR_NODES.values())
     links: list[tuple[Any, list[str], list[str]]] = [
         (topics.SIM_ODOM, ["sim_node"], sensors + rec),
         (topics.CLOCK, ["sim_node"], []),
     ]
-    consumers = (["guidance_node", "sail_controller_node"] if pilot else []) + [s.name for s in extra]
+    consumers = (["guidance_node", "sail_controller_node"] if pilot else []) + [s.name for s in extra if s.ros]
     for t, node in ((topics.GPS_FIX, "gps_node"), (topics.WIND_APPARENT, "wind_vane_node"),
                     (topics.IMU_DATA, "imu_node"), (topics.SPEED_WATER, "water_speed_node")):
         links.append((t, [node], rec + (consumers if t is not topics.SPEED_WATER else [])))
@@ -66,6 +71,8 @@ def _expected_links(record: bool, pilot: bool, extra: tuple[NodeSpec, ...]) -> l
         links += [(topics.PILOT_DESIRED_HEADING, ["guidance_node"], ["heading_controller_node", *rec]),
                   (topics.CMD_RUDDER, ["heading_controller_node"], ["sim_node", *rec]),
                   (topics.CMD_SAIL, ["sail_controller_node"], ["sim_node", *rec])]
+    if any(s.name == BRIDGE for s in extra):
+        links += [(topics.CMD_RUDDER, [BRIDGE], ["sim_node", *rec]), (topics.CMD_SAIL, [BRIDGE], ["sim_node", *rec])]
     return links
 
 
@@ -83,20 +90,44 @@ def run_graph(mission: Mission, out_dir: str | Path, options: RunOptions | None 
     """Run ``mission`` through the ROS graph; see the module docstring."""
     options = options or RunOptions()
     graph = graph or GraphOptions(real_time_factor=options.real_time_factor, record=options.record,
-                                  bag_dir=options.bag_dir)
+                                  bag_dir=options.bag_dir, hil=options.hil)
+    if graph.hil is not None:
+        graph = replace(graph, pilot_nodes=False)
     out = Path(out_dir)
     world = build_world(mission)  # every input checked before anything starts
-    specs = graph_specs(world, out, graph.real_time_factor, pilot_nodes=graph.pilot_nodes)
-    specs += list(graph.extra_nodes)
     bag_dir = graph.bag_dir or out / "bag"
-    if graph.record:
-        if bag_dir.exists() and any(bag_dir.iterdir()):
-            raise BringupError(f"bag folder {bag_dir} exists and is not empty; choose another --record folder")
-        specs.append(recorder_spec(bag_dir))
+    if graph.record and bag_dir.exists() and any(bag_dir.iterdir()):
+        raise BringupError(f"bag folder {bag_dir} exists and is not empty; choose another --record folder")
+    specs = graph_specs(world, out, graph.real_time_factor, pilot_nodes=graph.pilot_nodes)
     (out / "mission.yaml").write_text(yaml.safe_dump(dict(mission.raw), sort_keys=False))
+    with contextlib.ExitStack() as stack:
+        extra = list(graph.extra_nodes)
+        referee = None
+        if graph.hil is not None:
+            bridge_ports, mcu_ports = stack.enter_context(hil_links(graph.hil, out))
+            extra += hil_specs(graph.hil, bridge_ports, mcu_ports, out / "mission.yaml",
+                               (mission.origin_lat_deg, mission.origin_lon_deg), graph.real_time_factor, out)
+            referee = _referee(world)
+        specs += extra
+        if graph.record:
+            specs.append(recorder_spec(bag_dir))
+        return _run(world, out, specs, extra, options, graph, bag_dir, referee)
+
+
+def _referee(world: Any) -> tuple[Any, Any]:
+    from sail_pilot.waypoints import Mark, WaypointManager
+
+    m = world.mission
+    marks = [Mark(w.east_m, w.north_m, w.radius_m, w.name) for w in m.waypoints]
+    return WaypointManager(marks, world.pilot.config.waypoints), world.pilot.origin
+
+
+def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], options: RunOptions,
+         graph: GraphOptions, bag_dir: Path, referee: tuple[Any, Any] | None) -> RunResult:
+    mission = world.mission
     marks = [(w.east_m, w.north_m) for w in mission.waypoints]
     launch = GraphLaunch(out, specs, use_sim_time=True)
-    stop_order = [n for n in (*PILOT_NODES, *[s.name for s in graph.extra_nodes], *SENSOR_NODES.values(),
+    stop_order = [n for n in (MCU, *PILOT_NODES, *[s.name for s in extra], *SENSOR_NODES.values(),
                               "sim_node", RECORDER)]
     t_wall0 = time.monotonic()
     died: NodeDiedError | None = None
@@ -104,11 +135,12 @@ def run_graph(mission: Mission, out_dir: str | Path, options: RunOptions | None 
     monitor: GraphMonitor | None = None
     try:
         with ros_session([]):
-            monitor = GraphMonitor(marks)
+            monitor = GraphMonitor(marks, referee=referee[0] if referee else None,
+                                   origin=referee[1] if referee else None)
             try:
                 launch.start()
-                launch.wait_for_logs({s.name: READY_PATTERN for s in specs}, graph.startup_timeout_s)
-                monitor.wait_connected(_expected_links(graph.record, graph.pilot_nodes, graph.extra_nodes),
+                launch.wait_for_logs({s.name: s.ready_pattern for s in specs}, graph.startup_timeout_s)
+                monitor.wait_connected(_expected_links(graph.record, graph.pilot_nodes, extra),
                                        graph.startup_timeout_s)
                 monitor.set_paused(False)
                 _follow(monitor, launch, mission, options, graph)
@@ -156,12 +188,13 @@ def _follow(monitor: GraphMonitor, launch: GraphLaunch, mission: Mission, option
                 raise BringupError(f"the graph ran {limit:.0f} s of wall time without reaching the mission's "
                                    f"end (simulated {monitor.sim_time_s:.0f} of {mission.duration_s:.0f} s)")
             if bar is not None and monitor.sim_time_s - shown >= 1.0:
-                st = monitor.status
+                active = monitor.active_index
+                mark = f"mark {active + 1}/{len(mission.waypoints)}" if active is not None else "all marks"
+                bar.set_postfix_str(f"{mark}, {monitor.distance_to_active_m:.0f} m to go, {monitor.mode}",
+                                    refresh=False)
                 step = int(monitor.sim_time_s - shown)
                 bar.update(step)
                 shown += step
-                bar.set_postfix_str(f"mark {int(st.get('active_index', '0')) + 1}/{len(mission.waypoints)} "
-                                    f"{float(st.get('distance_to_mark_m', 'nan')):.0f} m to go, {monitor.mode}")
     finally:
         if bar is not None:
             bar.close()
@@ -177,7 +210,10 @@ def _summary(world: Any, monitor: GraphMonitor | None, sim_end_s: float, graph: 
     st = monitor.status if monitor is not None else {}
     return {
         "mission": m.name, "mission_file": Path(m.source).name, "engine": "graph", "boat": world.boat.name,
-        "pilot": world.pilot.config.strategy if graph.pilot_nodes else "external (HIL)",
+        "pilot": world.pilot.config.strategy + (" on the virtual MCU" if graph.hil and graph.hil.virtual
+                                                 else " on the microcontroller" if graph.hil else ""),
+        "hil": (None if graph.hil is None
+                else "virtual" if graph.hil.virtual else dict(graph.hil.physical_ports or {})),
         "periods_s": world.pilot.config.periods.as_dict(), "seed": m.seed, "dt_s": world.sim.dt_s,
         "real_time_factor": graph.real_time_factor, "duration_s": m.duration_s, "sim_time_s": sim_end_s,
         "completed": all(v is not None for v in validated) and bool(validated),
