@@ -40,7 +40,7 @@ from numba import njit
 from sail_sim import kernel_cache
 from sail_sim.heel import righting_moment_nm
 from sail_sim.hull import GAUSS_W, GAUSS_X, crossflow_strip, resistance_n
-from sail_sim.sail import boom_angle_rad
+from sail_sim.sail import apparent_wind_at_ce, boom_angle_rad
 from sail_sim.wing import wing_force_cs
 
 kernel_cache.ensure_fresh()
@@ -222,8 +222,7 @@ def forces_one(
     # --- sail: apparent wind at the CE in the heeled sail plane; the boom trails it up to the sheet limit
     o = P_SAIL
     zs = P[o + F_ARM]
-    ax = wx - (ug + r * zs * s)
-    an = c * (wy - vg - r * P[o + F_X]) + p * zs
+    ax, an = apparent_wind_at_ce(wx, wy, ug, vg, r, p, c, s, P[o + F_X], zs)
     sp = math.sqrt(ax * ax + an * an)
     luff = sp > 0.0 and -ax >= sp * cos_s  # the free boom angle is inside the sheet limit
     if luff:

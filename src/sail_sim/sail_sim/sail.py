@@ -15,9 +15,9 @@ boom angle from the aft centreline, positive when the boom is out over the port
 to port (DESIGN section 3).
 
 Apparent wind at the centre of effort (CE, at ``x_ce`` forward of the CM and
-``h_ce`` up the mast): ``w = W_true - (u, v + r x_ce)`` in the horizontal body
-frame; in the heeled sail plane the normal component is
-``w_n = cos(phi) (W_y - v - r x_ce) + p h_ce``.
+``h_ce`` up the mast): ``w = W_true - (u_g + r h_ce sin(phi), v_g + r x_ce)`` in the horizontal body
+frame (over-ground velocity: the air does not move with the current); in the heeled
+sail plane the normal component is ``w_n = cos(phi) (W_y - v_g - r x_ce) + p h_ce``.
 """
 
 from __future__ import annotations
@@ -47,18 +47,20 @@ def boom_angle_rad(flow_x: float, flow_n: float, sheet_rad: float) -> float:
     return free
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def apparent_wind_at_ce(
-    wind_x: float, wind_y: float, u: float, v: float, r: float, heel: float, p: float, x_ce: float, h_ce: float
+    wind_x: float, wind_y: float, u_g: float, v_g: float, r: float, p: float, cos_heel: float, sin_heel: float,
+    x_ce: float, h_ce: float,
 ) -> tuple[float, float]:
     """Apparent wind velocity at the CE in the heeled sail plane ``(w_x, w_n)`` (m/s, where the air goes).
 
-    ``wind_x, wind_y``: true wind in horizontal body FLU axes (m/s); ``u, v``: boat
-    velocity over ground in body axes (m/s; the air does not see the current);
-    ``r, p``: yaw and roll rates (rad/s); ``x_ce, h_ce``: CE position (m).
+    ``wind_x, wind_y``: true wind in horizontal body FLU axes (m/s); ``u_g, v_g``:
+    boat velocity over ground in body axes (m/s; the air does not see the current);
+    ``r, p``: yaw and roll rates (rad/s); ``x_ce, h_ce``: CE position forward of and
+    up the mast from the CM (m). The CE sits at ``(x_ce, -h_ce sin(phi), h_ce cos(phi))``
+    and moves with ``(u_g + r h_ce sin(phi), v_g + r x_ce)`` plus ``-p h_ce`` across the sail.
     """
-    c = math.cos(heel)
-    return wind_x - u, c * (wind_y - v - r * x_ce) + p * h_ce
+    return wind_x - (u_g + r * h_ce * sin_heel), cos_heel * (wind_y - v_g - r * x_ce) + p * h_ce
 
 
 def awa_aws(flow_x: float, flow_n: float) -> tuple[float, float]:

@@ -178,3 +178,22 @@ def test_zero_sail_area_boat_is_valid() -> None:
     sim = Simulator(bare, environment_from_config({"wind": {"from_deg": 0, "speed_mps": 10}}))
     sim.run(100, 0.0, 0.5)
     assert np.all(sim.state[0, 3:6] == 0.0)
+
+
+def test_apparent_wind_at_the_centre_of_effort() -> None:
+    from sail_sim.sail import apparent_wind_at_ce, awa_aws
+
+    # true wind from the port beam (air moving to starboard), boat at 2 m/s: wind comes from forward of the beam
+    ax, an = apparent_wind_at_ce(0.0, -5.0, 2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.5, 4.0)
+    assert (ax, an) == (-2.0, -5.0)
+    awa, aws = awa_aws(ax, an)
+    assert awa == pytest.approx(math.atan2(5.0, 2.0)) and aws == pytest.approx(math.hypot(2.0, 5.0))
+    # turning to port (r > 0) moves a CE ahead of the CM to port: the wind seen there swings to starboard
+    _, an_r = apparent_wind_at_ce(0.0, -5.0, 2.0, 0.0, 0.2, 0.0, 1.0, 0.0, 0.5, 4.0)
+    assert an_r == pytest.approx(-5.0 - 0.1)
+    # rolling to starboard (p > 0) moves the masthead to starboard: the wind across the sail drops
+    _, an_p = apparent_wind_at_ce(0.0, -5.0, 2.0, 0.0, 0.0, 0.3, 1.0, 0.0, 0.5, 4.0)
+    assert an_p == pytest.approx(-5.0 + 1.2)
+    # heeled 30 deg: only cos(heel) of the cross wind is normal to the sail
+    _, an_h = apparent_wind_at_ce(0.0, -5.0, 2.0, 0.0, 0.0, 0.0, math.cos(0.5236), math.sin(0.5236), 0.5, 4.0)
+    assert an_h == pytest.approx(-5.0 * math.cos(0.5236))
