@@ -37,7 +37,7 @@ def test_driver_node_replays_a_capture_with_capture_stamps(node_procs, tmp_path:
                                                         topics.IMU_DATA, topics.SPEED_WATER)}
         proc = node_procs.start_python("nmea_driver_node", "sail_drivers.driver.node", [
             "--ros-args", "-p", f"replay_file:={capture}", "-p", "replay_lines_per_s:=150.0",
-            "-p", "stamp_source:=capture"])
+            "-p", "replay_delay_s:=4.0", "-p", "stamp_source:=capture"])
         proc.wait_for_log(r"node ready", 60)
         proc.wait_for_log(r"replay finished", 30)
         probe.spin_for(0.5)

@@ -47,6 +47,7 @@ class NmeaDriverNode(Node):
                 raise ParameterError(f"{where}: parameter 'replay_file': {err}") from None
             self.replayer = Replayer(lines, rate=float(v["replay_rate"]), lines_per_s=float(v["replay_lines_per_s"]),
                                      loop=bool(v["replay_loop"]), sleep=self._stop.wait)
+            self.replay_delay_s = float(v["replay_delay_s"])
             self.replay_thread = threading.Thread(target=self._replay, name="replay", daemon=True)
             self.replay_thread.start()
             self.get_logger().info(f"replaying {v['replay_file']} ({len(lines)} lines)")
@@ -77,6 +78,8 @@ class NmeaDriverNode(Node):
                 self.pubs[topic.name].publish(msg)
 
     def _replay(self) -> None:
+        if self._stop.wait(self.replay_delay_s):
+            return
         for line in self.replayer:
             if self._stop.is_set():
                 return
