@@ -123,6 +123,11 @@ CORE_MODULES = [
     "sail_drivers.driver.replay",
     "sail_drivers.driver.params",
     "sail_drivers.driver.messages",
+    "sail_drivers.mcu.clock",
+    "sail_drivers.mcu.csvlog",
+    "sail_drivers.mcu.watchdog",
+    "sail_drivers.mcu.ports",
+    "sail_drivers.mcu.core",
     # sail_bringup in-process engine
     "sail_bringup.engine",
     "sail_bringup.engine.registry",
