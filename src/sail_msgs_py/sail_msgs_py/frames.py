@@ -29,6 +29,8 @@ TWO_PI = 2.0 * math.pi
 
 def wrap_pi(a: Num) -> Num:
     """Wrap an angle in radians into [-pi, pi)."""
+    if type(a) is float or type(a) is int:  # the pilot's hot path: plain floats, no numpy round trip
+        return (a + math.pi) % TWO_PI - math.pi  # type: ignore[return-value]
     w = (np.asarray(a, dtype=float) + math.pi) % TWO_PI - math.pi
     return float(w) if np.ndim(w) == 0 else w
 
