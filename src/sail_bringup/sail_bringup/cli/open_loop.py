@@ -131,26 +131,29 @@ def run(args: argparse.Namespace) -> int:
     sim.reset(yaw_enu_rad=float(heading_deg_to_yaw_enu(args.heading_deg)), u_mps=args.speed_mps, rudder_rad=rudder,
               sheet_rad=sheet)
     n = max(1, round(args.duration / args.dt))
+    keep_every = max(1, n // 20000)  # the plot keeps at most ~20,000 points; the CSV gets every step
     rows: list[dict[str, float]] = []
-
-    def record() -> None:
-        o = sim.outputs()
-        rows.append({"t": o.t_s, "east_m": o.east_m[0], "north_m": o.north_m[0], "yaw_enu_rad": o.yaw_enu_rad[0],
-                     "u_mps": o.u_water_mps[0], "v_mps": o.v_water_mps[0], "r_radps": o.r_radps[0],
-                     "heel_rad": o.heel_rad[0], "sog_mps": o.sog_mps[0], "awa_rad": o.awa_rad[0],
-                     "aws_mps": o.aws_mps[0], "sail_rad": o.sail_rad[0], "rudder_rad": o.rudder_rad[0]})
-
-    record()
-    for _ in tqdm(range(n), desc="open-loop", unit="step", disable=n < 20000, leave=False):
-        sim.step(rudder, sheet)
-        record()
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
+
+    def row() -> dict[str, float]:
+        o = sim.outputs()
+        return {"t": o.t_s, "east_m": o.east_m[0], "north_m": o.north_m[0], "yaw_enu_rad": o.yaw_enu_rad[0],
+                "u_mps": o.u_water_mps[0], "v_mps": o.v_water_mps[0], "r_radps": o.r_radps[0],
+                "heel_rad": o.heel_rad[0], "sog_mps": o.sog_mps[0], "awa_rad": o.awa_rad[0],
+                "aws_mps": o.aws_mps[0], "sail_rad": o.sail_rad[0], "rudder_rad": o.rudder_rad[0]}
+
     with out.open("w", newline="", encoding="utf-8") as f:
         wr = csv.writer(f)
         wr.writerow(CSV_COLUMNS)
-        for r in rows:
+        r = row()
+        for k in tqdm(range(n + 1), desc="open-loop", unit="step", disable=n < 20000, leave=False):
+            if k > 0:
+                sim.step(rudder, sheet)
+                r = row()
             wr.writerow([f"{r[c]:.6f}" if c == "t" else f"{r[c]:.9g}" for c in CSV_COLUMNS])
+            if k % keep_every == 0 or k == n:
+                rows.append(r)
     last = rows[-1]
     print(f"{boat.name}: {n} steps of {args.dt} s; end at E {last['east_m']:.1f} m, N {last['north_m']:.1f} m, "
           f"u {last['u_mps']:.2f} m/s ({100 * last['u_mps'] / boat.hull_speed_mps:.0f} % of hull speed), "
