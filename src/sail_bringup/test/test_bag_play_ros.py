@@ -87,10 +87,15 @@ def played_seconds(player) -> float:
 
 
 def timing_errors_ms(stamps_ns: np.ndarray, got: np.ndarray, rate: float) -> np.ndarray:
-    """|arrival - expected arrival| per message, relative to the first message (ms)."""
+    """|arrival - scheduled arrival| per message (ms), the schedule being the bag's spacing / rate.
+
+    The constant part (transport latency, and where the schedule starts) is removed with the median
+    offset, so what is left is the player's timing error as the subscriber sees it.
+    """
     seq, recv = got[:, 0], got[:, 1]
     want = (stamps_ns[seq] - stamps_ns[seq[0]]) / rate
-    return np.abs((recv - recv[0]) - want) / 1e6
+    offset = (recv - recv[0]) - want
+    return np.abs(offset - np.median(offset)) / 1e6
 
 
 def test_20s_bag_at_rate_5_takes_4s_and_delivers_everything_in_order(node_procs, tmp_path: Path) -> None:

@@ -31,6 +31,8 @@ from sail_msgs_py.errors import SailbotError
 from sail_msgs_py.rosutil import ros_session
 
 NODE_NAME = "bag_player"
+MATCH_SETTLE_S = 0.3
+"""Pause after every publisher has matched a subscriber, before playing (s)."""
 SLEEP_SLICE_S = 0.05
 """Longest single sleep, so that a shutdown is noticed quickly (s)."""
 
@@ -71,6 +73,9 @@ class BagPlayer(Node):
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline and rclpy.ok(context=self.context):
             if all(p.get_subscription_count() > 0 for p in self.publishers_by_topic.values()):
+                # Our side has matched; give the subscribers' side of discovery a moment as well, or
+                # the first samples arrive late (repaired by a heartbeat) or not at all (best effort).
+                time.sleep(MATCH_SETTLE_S)
                 return True
             time.sleep(0.02)
         return all(p.get_subscription_count() > 0 for p in self.publishers_by_topic.values())
