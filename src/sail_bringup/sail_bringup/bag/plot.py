@@ -181,16 +181,18 @@ def plot_bag(
     namespace: str = "",
     origin_latlon: tuple[float, float] | None = None,
     notes: list[str] | None = None,
+    progress: Callable[[int], None] | None = None,
 ) -> list[Path]:
     """Write one PNG per available panel of the bag into ``out_dir``; return their paths.
 
     ``namespace``: topics under a boat namespace (``boat1`` -> ``/boat1/gps/fix``).
     ``origin_latlon``: the mission origin (deg), else inferred (see :mod:`.plotdata`).
     Notes about skipped panels go to ``notes`` (if given), the log and ``plot_notes.txt``.
+    ``progress`` (optional) is called with message increments while the bag is read.
     """
     import matplotlib.pyplot as plt
 
-    series = extract(bag_dir, namespace=namespace, origin_latlon=origin_latlon)
+    series = extract(bag_dir, namespace=namespace, origin_latlon=origin_latlon, progress=progress)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []

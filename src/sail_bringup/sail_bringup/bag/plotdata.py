@@ -16,6 +16,7 @@ A topic that is absent gives an empty :class:`Series`; the plot skips its panel.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,6 +26,8 @@ from sail_bringup.bag.reader import open_bag
 from sail_msgs_py import geo, topics
 from sail_msgs_py.frames import rpy_from_quaternion
 from sail_msgs_py.msgconv import imu_reading_from_msg, marks_from_path, wind_reading_from_msg
+
+PROGRESS_EVERY = 1000
 
 
 @dataclass
@@ -75,8 +78,12 @@ def _name(ns: str, topic: topics.Topic) -> str:
     return f"/{ns}{topic.name}" if ns else topic.name
 
 
-def extract(bag_path: Path | str, namespace: str = "", origin_latlon: tuple[float, float] | None = None) -> BagSeries:
-    """Decode the plot topics of a bag into :class:`BagSeries` (positions in ENU metres)."""
+def extract(bag_path: Path | str, namespace: str = "", origin_latlon: tuple[float, float] | None = None,
+            progress: Callable[[int], None] | None = None) -> BagSeries:
+    """Decode the plot topics of a bag into :class:`BagSeries` (positions in ENU metres).
+
+    ``progress`` (optional) is called with message increments while the bag is read.
+    """
     n = {t: _name(namespace, t) for t in (
         topics.GPS_FIX, topics.GPS_VEL, topics.SIM_ODOM, topics.IMU_DATA, topics.PILOT_DESIRED_HEADING,
         topics.CMD_RUDDER, topics.CMD_SAIL, topics.SIM_JOINT_STATES, topics.WIND_APPARENT,
@@ -87,7 +94,9 @@ def extract(bag_path: Path | str, namespace: str = "", origin_latlon: tuple[floa
         wanted = [name for name in n.values() if name in bag.topics]
         out = BagSeries(Path(bag_path), bag.start_ns, present=set(wanted))
         by_name = {v: k for k, v in n.items()}
-        for msg in bag.messages(wanted):
+        for count, msg in enumerate(bag.messages(wanted), start=1):
+            if progress is not None and count % PROGRESS_EVERY == 0:
+                progress(PROGRESS_EVERY)
             key = by_name[msg.topic]
             m = bag.deserialize(msg)
             t = (msg.t_ns - bag.start_ns) * 1e-9

@@ -109,11 +109,15 @@ def _parse_origin(text: str | None) -> tuple[float, float] | None:
 
 
 def _run_plot(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
     from sail_bringup.bag.plot import plot_bag
 
     notes: list[str] = []
-    pngs = plot_bag(args.bag, args.out, namespace=args.namespace, origin_latlon=_parse_origin(args.origin),
-                    notes=notes)
+    origin = _parse_origin(args.origin)
+    with tqdm(unit="msg", desc="plot", file=sys.stderr, disable=not sys.stderr.isatty()) as bar:
+        pngs = plot_bag(args.bag, args.out, namespace=args.namespace, origin_latlon=origin, notes=notes,
+                        progress=bar.update)
     for note in notes:
         print(f"note: {note}")
     for png in pngs:
