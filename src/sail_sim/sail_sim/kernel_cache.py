@@ -20,16 +20,16 @@ _HERE = Path(__file__).resolve().parent
 _done = False
 
 
-def sources_digest() -> str:
-    """SHA-1 of the kernel modules' sources."""
+def sources_digest(src_dir: Path = _HERE) -> str:
+    """SHA-1 of the kernel modules' sources in ``src_dir``."""
     h = hashlib.sha1()
     for name in KERNEL_MODULES:
-        h.update((_HERE / f"{name}.py").read_bytes())
+        h.update((src_dir / f"{name}.py").read_bytes())
     return h.hexdigest()
 
 
-def _cache_dirs() -> list[Path]:
-    dirs = [_HERE / "__pycache__"]
+def _cache_dirs(src_dir: Path) -> list[Path]:
+    dirs = [src_dir / "__pycache__"]
     env = os.environ.get("NUMBA_CACHE_DIR")
     if env:
         root = Path(env)
@@ -37,22 +37,29 @@ def _cache_dirs() -> list[Path]:
     return dirs
 
 
-def ensure_fresh() -> None:
-    """Drop every cached sail_sim kernel if any kernel module's source changed since it was cached."""
-    global _done
-    if _done:
-        return
-    _done = True
-    digest = sources_digest()
-    stamp = _HERE / "__pycache__" / "sail_sim_kernels.stamp"
+def refresh(src_dir: Path = _HERE) -> int:
+    """Delete the cached kernels of ``src_dir`` if its kernel sources changed; returns how many files went."""
+    digest = sources_digest(src_dir)
+    stamp = src_dir / "__pycache__" / "sail_sim_kernels.stamp"
     with contextlib.suppress(OSError):
         if stamp.read_text().strip() == digest:
-            return
-    for d in _cache_dirs():
+            return 0
+    removed = 0
+    for d in _cache_dirs(src_dir):
         for name in KERNEL_MODULES:
             for f in d.glob(f"{name}.*.nb[ic]"):
                 with contextlib.suppress(OSError):
                     f.unlink()
+                    removed += 1
     with contextlib.suppress(OSError):
         stamp.parent.mkdir(parents=True, exist_ok=True)
         stamp.write_text(digest)
+    return removed
+
+
+def ensure_fresh() -> None:
+    """:func:`refresh` this package once per process, before any kernel is loaded."""
+    global _done
+    if not _done:
+        _done = True
+        refresh()
