@@ -113,6 +113,7 @@ CORE_MODULES = [
     "sail_sim.integrator",
     "sail_sim.forces",
     "sail_sim.simulator",
+    "sail_sim.kernel_cache",
     # sail_drivers: serial bridge, NMEA driver and virtual MCU cores (the nodes are the only rclpy users)
     "sail_drivers.bridge.link",
     "sail_drivers.bridge.ptylink",
