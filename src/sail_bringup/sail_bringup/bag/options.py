@@ -19,6 +19,8 @@ from sail_bringup.bag.selection import TopicFilter, parse_remaps
 from sail_bringup.bag.writer import WriterSettings
 
 DEFAULT_BAG_ROOT = Path("bags")
+DEFAULT_QUEUE_DEPTH = 5000
+"""Messages DDS may hold per topic for the recorder: ~0.35 s at 14 kHz, ~1 MB of NavSatFix."""
 
 
 def default_output_dir(now: float | None = None) -> Path:
@@ -35,7 +37,7 @@ class RecordOptions:
     writer: WriterSettings = field(default_factory=WriterSettings)
     overwrite: bool = False
     poll_period_s: float = 0.2
-    queue_depth: int = 1000
+    queue_depth: int = DEFAULT_QUEUE_DEPTH
     duration_s: float = 0.0
     status_period_s: float = 0.0
 
@@ -88,8 +90,9 @@ def add_record_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--compression", choices=("none", "zstd"), default="none", help="chunk compression")
     parser.add_argument("--polling-interval", type=float, default=0.2, metavar="S",
                         help="how often the graph is searched for new topics (default 0.2 s)")
-    parser.add_argument("--queue-depth", type=int, default=1000, metavar="N",
-                        help="subscription queue depth per topic (default 1000)")
+    parser.add_argument("--queue-depth", type=int, default=DEFAULT_QUEUE_DEPTH, metavar="N",
+                        help=f"subscription queue depth per topic; absorbs moments when the recorder is not "
+                             f"scheduled (default {DEFAULT_QUEUE_DEPTH})")
     parser.add_argument("--duration", type=float, default=0.0, metavar="S",
                         help="stop by itself after this many seconds (0 = until SIGINT/SIGTERM)")
     parser.add_argument("--status-period", type=float, default=0.0, metavar="S",
