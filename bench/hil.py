@@ -8,14 +8,17 @@ fix's sequence number (so each command is matched to its fix). The clock is this
 - ``total``: ``/gps/fix`` (+ ``/gps/vel``) published -> ``/cmd/rudder`` received (DDS, bridge, ptys);
 - ``out``: published -> the RMC's last byte read by the MCU (DDS in, bridge, pty out);
 - ``back``: RSA written by the MCU -> ``/cmd/rudder`` received (pty in, bridge, DDS out);
-- ``serial``: the same loop through :class:`SerialBridge` in-process, no DDS (ptys and protocol only).
+- ``serial``: the same loop through :class:`SerialBridge` in-process, no DDS (ptys and protocol only);
+- ``mcu``: with the real :class:`VirtualMcu` in the loop (in-process, time scale 10): the bridge's
+  compass answer written -> the rudder command that follows it (the MCU runs its compass task and
+  then its rudder task at the same timestamp, so this is the pilot's own reaction time plus the link).
 
 CPU: the bridge process's user+system time (psutil) over a phase at the nominal HIL rates
 (GPS and wind 1 Hz, IMU 10 Hz, compass polls 2 Hz, RSA and XDR 1 Hz), and over the latency phase.
 A real MCU answers on its rudder period (1 s in paper 2's table 1), which these figures exclude:
 they are the cost of the link, not of the pilot.
 
-    .venv/bin/python bench/hil.py [--samples 400] [--rate-hz 20] [--cpu-s 20] [--domain 88]
+    .venv/bin/python bench/hil.py [--samples 400] [--rate-hz 20] [--cpu-s 20] [--mcu-s 20] [--domain 88]
 """
 
 from __future__ import annotations
@@ -146,6 +149,43 @@ def bench_in_process(tmp: Path, samples: int, rate_hz: float) -> list[float]:
     return out
 
 
+def bench_mcu(tmp: Path, wall_s: float, time_scale: float = 10.0) -> list[float]:
+    """SerialBridge <-> VirtualMcu: compass answer out -> the next RudderCommand (wall seconds)."""
+    from sail_drivers.mcu.core import McuOptions, McuPorts, VirtualMcu
+    from sail_pilot.config import PilotConfig
+    from sail_pilot.waypoints import Mark, Origin
+
+    cables = {p: PtyCable(tmp / f"m_{p}_pc", tmp / f"m_{p}_mcu") for p in ("gps", "wind", "compass")}
+    answers: list[float] = []
+    lat: list[float] = []
+
+    def on_command(c: object) -> None:
+        if isinstance(c, RudderCommand) and not c.timed_out and answers:
+            lat.append(time.monotonic() - answers[-1])
+
+    bridge = SerialBridge({p: PortSpec(c.a.path) for p, c in cables.items()}, on_command=on_command).start()
+    link = bridge.links["compass"]
+    raw_write = link.write
+
+    def timed_write(data: bytes) -> bool:
+        ok = raw_write(data)
+        answers.append(time.monotonic())
+        return ok
+
+    link.write = timed_write  # type: ignore[method-assign]
+    bridge.on_imu(ImuReading(0.0, 0.3))
+    mcu = VirtualMcu(PilotConfig(), [Mark(100.0, 100.0)], Origin(LAT0, LON0),
+                     McuPorts(*(cables[p].b.path for p in ("gps", "wind", "compass"))),
+                     McuOptions(time_scale=time_scale, duration_s=wall_s * time_scale), log=lambda m: None)
+    try:
+        mcu.run()
+    finally:
+        bridge.stop()
+        for c in cables.values():
+            c.close()
+    return lat[2:]  # the first ones come while the ports open
+
+
 def bench_graph(tmp: Path, samples: int, rate_hz: float, cpu_s: float, domain: int) -> None:
     import psutil
 
@@ -247,6 +287,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--samples", type=int, default=400)
     ap.add_argument("--rate-hz", type=float, default=20.0)
     ap.add_argument("--cpu-s", type=float, default=20.0)
+    ap.add_argument("--mcu-s", type=float, default=20.0, help="wall seconds of the VirtualMcu run")
     ap.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "88")))
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="hil_bench_") as d:
@@ -254,6 +295,10 @@ def main(argv: list[str] | None = None) -> int:
         serial = bench_in_process(tmp, args.samples, args.rate_hz)
         print(f"SerialBridge in-process, pty cables, reflex MCU ({args.samples} fixes at {args.rate_hz:g} Hz):")
         report("serial", serial)
+        mcu = bench_mcu(tmp, args.mcu_s)
+        print(f"SerialBridge in-process <-> VirtualMcu (time scale 10, {args.mcu_s:g} s): compass answer out -> "
+              "rudder command back:")
+        report("mcu", mcu)
         bench_graph(tmp, args.samples, args.rate_hz, args.cpu_s, args.domain)
     return 0
 
