@@ -10,6 +10,7 @@ Usage: ``.venv/bin/python bench/mission.py [--hours H] [--skip-rss]``
 from __future__ import annotations
 
 import argparse
+import os
 import resource
 import subprocess
 import sys
@@ -33,9 +34,11 @@ def real_time_factor(repeats: int = 3) -> None:
         t0 = time.perf_counter()
         first = engine(mission, Path(tmp) / "cold", opts)
         cold_s = time.perf_counter() - t0
-        walls = []
+        walls, cpus = [], []
         for k in range(repeats):
+            c0 = time.process_time()
             res = engine(mission, Path(tmp) / f"warm{k}", opts)
+            cpus.append(time.process_time() - c0)
             walls.append(res.wall_time_s)
     best = min(walls)
     sim_s = first.sim_time_s
@@ -45,6 +48,10 @@ def real_time_factor(repeats: int = 3) -> None:
     print(f"  warm runs: best {best:.3f} s, median {sorted(walls)[len(walls) // 2]:.3f} s wall")
     rtf = sim_s / best
     print(f"  real-time factor: {rtf:,.0f}x (goal >= {RTF_GOAL:,.0f}x: {'met' if rtf >= RTF_GOAL else 'NOT met'})")
+    cpu = min(cpus)
+    print(f"  CPU time of a whole run (setup, loop, files): best {cpu:.3f} s -> {sim_s / cpu:,.0f}x simulated "
+          f"per CPU second (less sensitive to other load on the machine; load average now "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
 
 
 def peak_rss(hours: float) -> None:
