@@ -197,3 +197,22 @@ def test_apparent_wind_at_the_centre_of_effort() -> None:
     # heeled 30 deg: only cos(heel) of the cross wind is normal to the sail
     _, an_h = apparent_wind_at_ce(0.0, -5.0, 2.0, 0.0, 0.0, 0.0, math.cos(0.5236), math.sin(0.5236), 0.5, 4.0)
     assert an_h == pytest.approx(-5.0 * math.cos(0.5236))
+
+
+def test_station_wind_and_current_drive_a_batch(tmp_path) -> None:
+    rows = ["t_s,station,east_m,north_m,speed_mps,from_deg"]
+    for st, (e, n) in {"C": (0, 0), "N": (0, 1000), "E": (866, -500), "W": (-866, -500)}.items():
+        rows += [f"0,{st},{e},{n},5,0", f"600,{st},{e},{n},7,20"]
+    (tmp_path / "wind.csv").write_text("\n".join(rows) + "\n")
+    cfg = {"wind": {"stations_csv": "wind.csv"},
+           "current": {"stations": [{"east_m": -500, "north_m": 0, "to_deg": 90, "speed_mps": 0.2},
+                                    {"east_m": 500, "north_m": 0, "to_deg": 90, "speed_mps": 0.4}]}}
+    env = environment_from_config(cfg, seed=0, base_dir=tmp_path)
+    sim = Simulator(load_boat("first_class_8"), env, n_boats=2)
+    sim.reset(east_m=[-500.0, 500.0], yaw_enu_rad=0.0, u_mps=2.0)
+    sim.run(10, 0.0, 0.8)
+    o = sim.outputs()
+    np.testing.assert_allclose(o.current_enu_mps[:, 0], [0.2, 0.4], atol=0.02)
+    np.testing.assert_allclose(o.true_wind_enu_mps[:, 1], -5.0 - 2.0 * o.t_s / 600.0, rtol=0.05)
+    sim.run(2400, 0.0, 0.8)
+    assert np.all(np.isfinite(sim.state)) and np.all(sim.state[:, 0] > [-300.0, 700.0])
