@@ -147,8 +147,8 @@ def test_sqlite3_rosbag2_bag_plays(node_procs, tmp_path: Path) -> None:
 
 
 def test_clock_remap_and_start_offset(node_procs, tmp_path: Path) -> None:
-    stamps = navsat_bag(tmp_path / "b2", 2.0, 100.0, seed=3)
-    sub, out = start_sub(node_procs, tmp_path, 200, topic="/replayed/fix")
+    stamps = navsat_bag(tmp_path / "b2", 3.0, 100.0, seed=3)
+    sub, out = start_sub(node_procs, tmp_path, 300, topic="/replayed/fix")
     clk, clk_out = start_sub(node_procs, tmp_path, 100000, "--kind", "clock", "--qos", "best_effort",
                              "--idle-timeout", "3", name="clock", topic=topics.CLOCK.name)
     player = play(node_procs, tmp_path / "b2", "--remap", "/gps/fix:=/replayed/fix", "--start-offset", "1.0",
@@ -159,7 +159,7 @@ def test_clock_remap_and_start_offset(node_procs, tmp_path: Path) -> None:
     first = int(np.searchsorted(stamps, stamps[0] + 1_000_000_000))
     assert seqs.tolist() == list(range(first, len(stamps)))
     clock = received(clk_out)
-    assert len(clock) >= 30  # ~1 s at 50 Hz
+    assert len(clock) >= 30  # 2 s at 50 Hz; best effort, and /clock is not waited for, so not all 100
     assert np.all(np.diff(clock[:, 0]) >= 0)
     assert stamps[0] + 0.95e9 <= clock[0, 0] and clock[-1, 0] <= stamps[-1] + 0.1e9
 
