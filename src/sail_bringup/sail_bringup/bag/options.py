@@ -12,11 +12,14 @@ import argparse
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from sail_bringup.bag.errors import BagOptionError
 from sail_bringup.bag.pacing import check_rate
 from sail_bringup.bag.selection import TopicFilter, parse_remaps
-from sail_bringup.bag.writer import WriterSettings
+
+if TYPE_CHECKING:  # the writer (rosbags) is imported only when options are built: `sailbot --help` stays fast
+    from sail_bringup.bag.writer import WriterSettings
 
 DEFAULT_BAG_ROOT = Path("bags")
 DEFAULT_QUEUE_DEPTH = 5000
@@ -34,7 +37,7 @@ class RecordOptions:
 
     output: Path
     selection: TopicFilter
-    writer: WriterSettings = field(default_factory=WriterSettings)
+    writer: WriterSettings = field(default_factory=lambda: _writer_settings())
     overwrite: bool = False
     poll_period_s: float = 0.2
     queue_depth: int = DEFAULT_QUEUE_DEPTH
@@ -99,6 +102,12 @@ def add_record_arguments(parser: argparse.ArgumentParser) -> None:
                         help="log the message counts this often (0 = only at the end)")
 
 
+def _writer_settings(**kw) -> WriterSettings:
+    from sail_bringup.bag.writer import WriterSettings
+
+    return WriterSettings(**kw)
+
+
 def record_options(args: argparse.Namespace) -> RecordOptions:
     """Validate parsed record arguments into :class:`RecordOptions` (raises BagOptionError)."""
     if args.queue_depth < 1:
@@ -106,7 +115,7 @@ def record_options(args: argparse.Namespace) -> RecordOptions:
     return RecordOptions(
         output=args.output if args.output is not None else default_output_dir(),
         selection=TopicFilter(tuple(args.topics), args.regex, args.exclude, args.include_hidden_topics),
-        writer=WriterSettings(
+        writer=_writer_settings(
             chunk_size_bytes=args.chunk_size, flush_period_s=args.flush_period, fsync=args.fsync,
             max_bag_size_bytes=args.max_bag_size, max_bag_duration_s=args.max_bag_duration,
             compression=args.compression,
