@@ -139,6 +139,12 @@ class GraphMonitor:
         if not self.probe.spin_until(lambda: not missing(), timeout_s, step_s=0.1):
             raise BringupError(f"graph not connected after {timeout_s:.0f} s; missing: {', '.join(missing())}")
 
+    def publish_marks(self) -> None:
+        """Publish the mission's marks, latched, on ``/mission/waypoints`` (the bag and the plots get them)."""
+        t = topics.MISSION_WAYPOINTS
+        self._marks_pub = self.probe.node.create_publisher(t.msg_class(), self.name(t), t.qos.to_rclpy())
+        self._marks_pub.publish(msgconv.path_msg(self.sim_time_s, self.marks))
+
     def set_paused(self, paused: bool, timeout_s: float = 20.0) -> None:
         from std_srvs.srv import SetBool
 

@@ -142,6 +142,7 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
                 launch.wait_for_logs({s.name: s.ready_pattern for s in specs}, graph.startup_timeout_s)
                 monitor.wait_connected(_expected_links(graph.record, graph.pilot_nodes, extra),
                                        graph.startup_timeout_s)
+                monitor.publish_marks()
                 monitor.set_paused(False)
                 _follow(monitor, launch, mission, options, graph)
             except NodeDiedError as exc:

@@ -98,6 +98,8 @@ class GuidanceNode(Node):
 
     def _on_waypoints(self, msg: Any) -> None:
         pts = msgconv.marks_from_path(msg)
+        if [(m.east_m, m.north_m) for m in self.pilot.waypoints.marks] == pts:
+            return  # the same mission (e.g. the launcher's latched copy of our parameters): keep the progress
         r = self.radii * len(pts) if len(self.radii) == 1 else self.radii
         if len(r) != len(pts):
             r = [self.radii[0]] * len(pts)
