@@ -1,8 +1,12 @@
-"""``sailbot run MISSION``: sail a mission with an engine (in-process now; the ROS graph later).
+"""``sailbot run MISSION``: sail a mission with an engine.
 
-Writes trajectory.csv, events.csv, summary.json, track.png, vmg.png and mission.yaml (the mission
-after ``--set``/``--pilot``/``--seed``, to reproduce the run) to ``--out``. Exit code 0 when the run
-completes, 2 on invalid input, 1 with ``--require-success`` when the mission's success rule failed.
+``--engine graph`` (default): every node in its own process over DDS, the bag recorder included;
+writes the node parameter files, logs, bag, summary.json and plots (from the bag) to ``--out``.
+``--engine inprocess``: the same cores in one deterministic process; writes trajectory.csv,
+events.csv, summary.json, track.png and vmg.png. Both write mission.yaml (the mission after
+``--set``/``--pilot``/``--seed``, to reproduce the run). Exit code 0 when the run completes, 2 on
+invalid input or a node that died, 130 on Ctrl-C, 1 with ``--require-success`` when the mission's
+success rule failed.
 """
 
 from __future__ import annotations
@@ -12,7 +16,8 @@ import sys
 from pathlib import Path
 
 NAME = "run"
-HELP = "sail a mission (in-process engine, deterministic for a seed) and write its trajectory, events and plots"
+HELP = ("sail a mission through the ROS graph (default; with --hil, a microcontroller as the pilot) or the "
+        "deterministic in-process engine, and write its summary, bag or trajectory, and plots")
 
 EXIT_MISSION_FAILED = 1
 DEFAULT_RTF = 10.0
