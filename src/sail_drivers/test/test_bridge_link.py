@@ -81,6 +81,7 @@ def test_cable_carries_bytes_both_ways_and_survives_cut_and_splice(tmp_path: Pat
     with PtyCable(tmp_path / "a", tmp_path / "b") as cable:
         a, b = SerialLink("a", cable.a.path), SerialLink("b", cable.b.path)
         try:
+            assert a.ensure_open() and b.ensure_open()  # a UART drops what comes before the receiver opens
             assert a.write(b"ping")
             assert read_until(b.read, b"ping") == b"ping"
             assert b.write(b"pong")

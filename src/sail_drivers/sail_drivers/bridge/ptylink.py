@@ -80,10 +80,15 @@ class PtyEnd:
             return b""
 
     def close(self) -> None:
-        """Close both ends: the program's next read or write fails (its device is gone)."""
+        """Close both ends and remove the name: the program's next read or write fails (its device is gone),
+        and it cannot open the name again until :meth:`reopen` (as ``/dev/ttyUSB0`` with the adapter pulled out;
+        the freed ``/dev/pts/N`` may soon belong to another program)."""
+        with contextlib.suppress(FileNotFoundError):
+            self.link.unlink()
         for fd in (self.master, self._slave):
-            with contextlib.suppress(OSError):
-                os.close(fd)
+            if fd >= 0:
+                with contextlib.suppress(OSError):
+                    os.close(fd)
         self.master = self._slave = -1
 
     def reopen(self) -> None:
@@ -93,9 +98,8 @@ class PtyEnd:
         _place_link(self.link, self.slave_name)
 
     def remove(self) -> None:
+        """Close and remove the name for good."""
         self.close()
-        with contextlib.suppress(FileNotFoundError):
-            self.link.unlink()
 
 
 class PtyCable:
