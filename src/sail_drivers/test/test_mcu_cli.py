@@ -23,6 +23,7 @@ def mcu(*args: str) -> subprocess.CompletedProcess[str]:
     (["--time-scale", "0"], "--time-scale 0.0 must be > 0"),
     (["--time-scale", "5000"], "time scale 5000.0: must be in (0, 1000]"),
     (["--duration", "-1"], "--duration -1.0 must be > 0 s"),
+    (["--compass-timeout", "0"], "--compass-timeout 0.0 must be in (0, 5] s"),
     (["--gps-port", "tcp://x:1"], "gps port = 'tcp://x:1': unknown pyserial URL scheme 'tcp'"),
     (["--baud", "1234"], "gps baud = 1234: not a standard baud rate"),
     (["--mission", "no_such_mission"], "no_such_mission"),

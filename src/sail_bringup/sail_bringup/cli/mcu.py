@@ -33,6 +33,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", metavar="S", type=float, default=None,
                         help="stop after S seconds of MCU time (default: run until stopped)")
     parser.add_argument("--exit-when-done", action="store_true", help="stop once the last mark is validated")
+    parser.add_argument("--compass-timeout", metavar="S", type=float, default=0.05,
+                        help="wall seconds to wait for the compass answer to a 0x50 poll (default 0.05)")
     parser.add_argument("--watchdog", metavar="S", type=float, default=2.0,
                         help="wall seconds without a loop pass before the watchdog centres the rudder (default 2)")
 
@@ -56,6 +58,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--duration {args.duration!r} must be > 0 s")
     if not args.watchdog > 0.0:
         raise UsageError(f"--watchdog {args.watchdog!r} must be > 0 s")
+    if not 0.0 < args.compass_timeout <= 5.0:
+        raise UsageError(f"--compass-timeout {args.compass_timeout!r} must be in (0, 5] s")
     mission = load_mission(args.mission, args.overrides, pilot=args.pilot)
     try:
         config = PilotConfig.from_dict(dict(mission.pilot), where="pilot")
@@ -68,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
     origin = Origin(mission.origin_lat_deg, mission.origin_lon_deg, mission.geo_model)  # type: ignore[arg-type]
     marks = [Mark(w.east_m, w.north_m, w.radius_m, w.name) for w in mission.waypoints]
     options = McuOptions(time_scale=args.time_scale, log_path=args.log, duration_s=args.duration,
-                         exit_when_done=args.exit_when_done, watchdog_s=args.watchdog)
+                         exit_when_done=args.exit_when_done, watchdog_s=args.watchdog,
+                         compass_timeout_s=args.compass_timeout)
     mcu = VirtualMcu(config, marks, origin, McuPorts(args.gps_port, args.wind_port, args.compass_port, args.baud),
                      options, polar, log=lambda m: print(m, flush=True))
     for sig in (signal.SIGINT, signal.SIGTERM):
