@@ -49,4 +49,5 @@ sail:
   cd0:                {value: 0.05,  unit: "1", source: "est. sail profile drag plus mast, rigging and topsides windage"}
   stall:              {value: 20,    unit: deg, source: "est. soft sail, peak C_L about 1.3"}
   sheet_max:          {value: 85,    unit: deg, source: "est. boom against the shrouds"}
-  luff:               {value: 0,     unit: deg, source: "paper 1: symmetric wing, no lift only at zero attack (a cloth band of 3-8 deg slows the boat below the ~2.5 m/s of paper 2)"}
+  sheet_min:          {value: 10,    unit: deg, source: "est. genoa sheeting angle (lead on the side deck): the rig cannot come closer to the centreline"}
+  luff:               {value: 5,     unit: deg, source: "est. cloth: the luff flutters and the sail lifts fully only past about 10 deg of attack"}

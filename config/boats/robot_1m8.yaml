@@ -49,4 +49,5 @@ sail:
   cd0:                {value: 0.05,  unit: "1", source: "est. sail profile drag plus mast windage"}
   stall:              {value: 20,    unit: deg, source: "est. soft sail"}
   sheet_max:          {value: 90,    unit: deg, source: "est. free-swinging boom on a sail winch"}
-  luff:               {value: 0,     unit: deg, source: "paper 1: symmetric wing, camber neglected: no lift only at zero attack (luffing band off)"}
+  sheet_min:          {value: 5,     unit: deg, source: "est. boom on a short traveller: the closest the rig comes to the centreline"}
+  luff:               {value: 5,     unit: deg, source: "est. cloth: the luff flutters and the sail lifts fully only past about 10 deg of attack"}

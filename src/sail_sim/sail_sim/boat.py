@@ -96,6 +96,8 @@ class FoilParams:
     """Rudder: largest deflection; sail: largest sheet limit (rad). Unused for the keel."""
     rate_radps: float = math.inf
     """Rudder: slew-rate limit (rad/s). Unused otherwise."""
+    sheet_min_rad: float = 0.0
+    """Sail: sheeting angle, the closest the rig comes to the centreline whatever the sheet command (rad)."""
     luff_rad: float = 0.0
     """Sail: half-width of the cloth's luffing band (rad): lift builds up only past it. 0 for fins."""
 
@@ -193,6 +195,7 @@ SCHEMA: dict[str, dict[str, tuple[str, str, Check]]] = {
         "height_ce": ("arm_m", "length", POS),
         "sheet_max": ("limit_rad", "angle", HALF_PI),
         "luff": ("luff_rad", "angle", ("in [0, 15] deg", lambda x: 0.0 <= x <= math.radians(15.0) + 1e-12)),
+        "sheet_min": ("sheet_min_rad", "angle", ("in [0, 20] deg", lambda x: 0.0 <= x <= math.radians(20.0) + 1e-12)),
     },
 }
 TOP_KEYS = {"name", "description", *SCHEMA}

@@ -56,8 +56,8 @@ P_DU, P_DV, P_DR, P_DP, P_GM, P_HEEL = range(16, 22)
 F_AREA, F_X, F_ARM, F_SLOPE, F_ARE, F_CD0, F_STALL, F_WIDTH, F_CDMAX, F_LUFF = range(10)
 FOIL_LEN = 10
 P_KEEL, P_RUDDER, P_SAIL = 22, 22 + FOIL_LEN, 22 + 2 * FOIL_LEN
-P_RMAX, P_RRATE, P_SMAX, P_AMAX, P_ZH, P_FNHN = range(22 + 3 * FOIL_LEN, 28 + 3 * FOIL_LEN)
-NP = 28 + 3 * FOIL_LEN
+P_RMAX, P_RRATE, P_SMAX, P_AMAX, P_ZH, P_FNHN, P_SMIN = range(22 + 3 * FOIL_LEN, 29 + 3 * FOIL_LEN)
+NP = 29 + 3 * FOIL_LEN
 
 # --- force breakdown layout (out rows of forces_one) ---
 FORCE_NAMES = (
@@ -191,8 +191,12 @@ def _hull(P: np.ndarray, u: float, v: float, r: float, heel: float, p: float, c0
 
 @njit(cache=True, inline="always")
 def controls(rudder: float, sheet: float, P: np.ndarray) -> tuple[float, float, float, float, float]:
-    """``(cos, sin)`` of the rudder angle, the sheet limit saturated to ``[0, sheet_max]`` and its ``(cos, sin)``."""
-    sl = min(max(sheet, 0.0), P[P_SMAX])
+    """``(cos, sin)`` of the rudder angle, the effective sheet limit and its ``(cos, sin)``.
+
+    The sheet limit is saturated to ``[sheet_min, sheet_max]``: the rig cannot be
+    sheeted closer to the centreline than its sheeting angle (the headsail lead).
+    """
+    sl = min(max(sheet, P[P_SMIN]), P[P_SMAX])
     return math.cos(rudder), math.sin(rudder), sl, math.cos(sl), math.sin(sl)
 
 
@@ -231,6 +235,10 @@ def forces_one(
         cb = cos_s
         sb = sin_s if an >= 0.0 else -sin_s
     sX, sY, sN, sK, salpha = _foil(P, o, ax, an, cb, sb, P[P_RHOA], c, s, zs)
+    if an == 0.0 and not luff:  # dead astern: either side is as likely, so the side forces cancel out
+        sY = 0.0
+        sN = zs * s * sX
+        sK = 0.0
     # --- waves: phase at the CM and its gradient along the body axis
     ph0 = 0.0
     kx = 0.0

@@ -139,6 +139,7 @@ def model_params(boat: BoatParams, rho_water_kgpm3: float = RHO_WATER_KGPM3,
     P[m.P_RMAX] = boat.rudder_max_rad
     P[m.P_RRATE] = boat.rudder_rate_radps
     P[m.P_SMAX] = boat.sheet_max_rad
+    P[m.P_SMIN] = boat.sail.sheet_min_rad
     P[m.P_AMAX] = 1.5 * vol / h.lwl_m
     P[m.P_ZH] = -0.5 * h.canoe_draft_m
     P[m.P_FNHN] = h.fn_half**h.cr_exponent

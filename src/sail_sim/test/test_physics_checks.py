@@ -177,3 +177,25 @@ def test_no_nan_in_a_40_mps_gale_with_the_rudder_hard_over(name: str) -> None:
     assert all(np.all(np.isfinite(getattr(out, f.name))) for f in dataclasses.fields(out) if f.name != "t_s")
     assert np.all(np.isfinite(sim.state))
     assert worst < 50.0  # velocities stay physical
+
+
+def test_pinching_inside_30_deg_kills_the_drive() -> None:
+    """BOATS.md: no forward drive inside ~30 deg of the true wind; best VMG at ~35-45 deg for a keelboat."""
+    boat = load_boat("first_class_8")
+    twa = np.radians([20.0, 20.0, 20.0, 45.0, 45.0, 45.0])
+    sheets = np.radians([0.0, 10.0, 20.0, 10.0, 15.0, 20.0])
+    env = environment_from_config({"wind": {"from_deg": 0.0, "speed_mps": 5.0}})
+    sim = Simulator(boat, env, n_boats=twa.size)
+    yaw = math.pi / 2 - twa  # compass heading = twa, wind from north
+    sim.reset(yaw_enu_rad=yaw, u_mps=1.5)
+    for _ in range(6000):
+        st = sim.state
+        sim.step(np.clip(2.0 * wrap_pi(yaw - st[:, 2]) - 8.0 * st[:, 5], -0.6, 0.6), sheets)
+    u = sim.state[:, 3]
+    track_deg = np.degrees(twa - np.arctan2(sim.state[:, 4], sim.state[:, 3]))
+    i, j = int(np.argmax(u[:3])), 3 + int(np.argmax(u[3:]))
+    pinched, close_hauled = u[i], u[j]
+    assert pinched < 0.3 * close_hauled
+    assert pinched < 0.25 * boat.hull_speed_mps
+    assert 0.5 * boat.hull_speed_mps < close_hauled
+    assert track_deg[i] < 32.0 and track_deg[j] < 50.0  # the tracks really are that close to the wind

@@ -216,3 +216,16 @@ def test_station_wind_and_current_drive_a_batch(tmp_path) -> None:
     np.testing.assert_allclose(o.true_wind_enu_mps[:, 1], -5.0 - 2.0 * o.t_s / 600.0, rtol=0.05)
     sim.run(2400, 0.0, 0.8)
     assert np.all(np.isfinite(sim.state)) and np.all(sim.state[:, 0] > [-300.0, 700.0])
+
+
+def test_sheeting_angle_is_the_closest_the_rig_comes() -> None:
+    mp = Simulator(load_boat("first_class_8")).params
+    smin = mp.boat.sail.sheet_min_rad
+    assert smin == pytest.approx(math.radians(10.0))
+    beam = true_wind_body(5.0, -math.pi / 2)  # from starboard
+    bf = body_forces(mp, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, np.array([0.0, smin, 0.5]), beam)
+    np.testing.assert_allclose(bf.parts["sail_rad"], [smin, smin, 0.5], atol=1e-12)
+    # head to wind the sail still streams along the centreline, whatever the sheet
+    ahead = true_wind_body(5.0, 0.0)
+    bf = body_forces(mp, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ahead)
+    assert bf.parts["sail_rad"][0] == 0.0 and bf.parts["sail_alpha_rad"][0] == pytest.approx(0.0, abs=1e-12)
