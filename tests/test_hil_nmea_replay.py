@@ -109,3 +109,14 @@ def test_replay_of_a_missing_capture_is_a_clear_error(tmp_path: Path) -> None:
     r = sailbot("nmea", "replay", str(tmp_path / "nope.log"), "--record", str(tmp_path / "bag"))
     assert r.returncode == 2 and "nope.log: cannot read it" in r.stderr
     assert not (tmp_path / "bag").exists()
+
+
+@pytest.mark.ros
+def test_live_replay_publishes_and_exits_at_the_end(tmp_path: Path) -> None:
+    head = tmp_path / "zeus_head.log"
+    head.write_text("\n".join(ZEUS.read_text().splitlines()[:200]) + "\n")
+    r = subprocess.run([sys.executable, "-m", "sail_bringup.cli.main", "nmea", "replay", str(head),
+                        "--lines-per-s", "400"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    done = [ln for ln in (r.stdout + r.stderr).splitlines() if "replay finished:" in ln]
+    assert done and "bad=0" in done[0] and "out_ImuOut=56" in done[0]

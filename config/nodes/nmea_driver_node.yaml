@@ -15,6 +15,8 @@ nmea_driver_node:
     replay_lines_per_s: 0.0
     # start the capture again at its end; allowed: true or false
     replay_loop: false
+    # shut the node down when a replay (without replay_loop) ends; allowed: true or false
+    replay_exit_at_end: false
     # wait this long (wall) before the replay starts, so that subscribers can connect (s); allowed: float in [0, 600] s
     replay_delay_s: 2.0
     # message stamps: 'receive' (node clock) or 'capture' (the capture's UTC time, replay only); allowed: one of receive, capture

@@ -5,7 +5,8 @@
 ``/wind/apparent``, ``/imu/data`` and ``/speed/water`` into a rosbag2 (MCAP) directly, without
 DDS, stamped with the capture's own UTC time (:func:`sail_drivers.driver.replay.capture_times`),
 so that ``sailbot bag plot DIR`` draws it. Without ``--record`` it runs ``nmea_driver_node``
-replaying the file at ``--rate`` times its own timing (or ``--lines-per-s``).
+replaying the file at ``--rate`` times its own timing (or ``--lines-per-s``), and exits at its end
+(unless ``--loop``).
 """
 
 from __future__ import annotations
@@ -89,5 +90,6 @@ def live(args: argparse.Namespace) -> int:
 
     ros_args = ["--ros-args", "-p", f"replay_file:={args.file}", "-p", f"replay_rate:={float(args.rate)}",
                 "-p", f"replay_lines_per_s:={float(args.lines_per_s)}", "-p", f"replay_loop:={str(args.loop).lower()}",
-                "-p", f"magnetic_variation_rad:={math.radians(args.variation_deg)}"]
+                "-p", f"magnetic_variation_rad:={math.radians(args.variation_deg)}",
+                "-p", f"replay_exit_at_end:={str(not args.loop).lower()}"]
     return spin_node(NmeaDriverNode, ros_args)

@@ -48,6 +48,7 @@ class NmeaDriverNode(Node):
             self.replayer = Replayer(lines, rate=float(v["replay_rate"]), lines_per_s=float(v["replay_lines_per_s"]),
                                      loop=bool(v["replay_loop"]), sleep=self._stop.wait)
             self.replay_delay_s = float(v["replay_delay_s"])
+            self.replay_exit = bool(v["replay_exit_at_end"])
             self.replay_thread = threading.Thread(target=self._replay, name="replay", daemon=True)
             self.replay_thread.start()
             self.get_logger().info(f"replaying {v['replay_file']} ({len(lines)} lines)")
@@ -87,6 +88,10 @@ class NmeaDriverNode(Node):
         with self._lock:
             self.driver.stream.flush()
         self.get_logger().info(f"replay finished: {self._stats_text()}")
+        if self.replay_exit:
+            import rclpy
+
+            rclpy.try_shutdown()  # spin_node then returns 0
 
     def _stats_text(self) -> str:
         with self._lock:

@@ -21,6 +21,7 @@ SPECS: list[ParamSpec] = [
     ParamSpec("replay_lines_per_s", 0.0, "replay at this fixed line rate instead (0 = the capture's timing)",
               "lines/s", 0.0, 100000.0),
     ParamSpec("replay_loop", False, "start the capture again at its end"),
+    ParamSpec("replay_exit_at_end", False, "shut the node down when a replay (without replay_loop) ends"),
     ParamSpec("replay_delay_s", 2.0, "wait this long (wall) before the replay starts, so that subscribers can "
               "connect", "s", 0.0, 600.0),
     ParamSpec("stamp_source", "receive", "message stamps: 'receive' (node clock) or 'capture' (the capture's "
