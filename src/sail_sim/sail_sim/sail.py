@@ -2,7 +2,8 @@
 
 Sheet model (SEED_NOTES section 1, *ours*): the command is the sheet limit
 ``sheet_rad`` in [0, sheet_max_rad], the largest angle the boom may swing from
-the centreline. The boom weathervanes: left free it would trail downwind, along
+the centreline; the rig never comes closer than its sheeting angle ``sheet_min``
+(:func:`sail_sim.model.controls`). The boom weathervanes: left free it would trail downwind, along
 the apparent flow, at ``delta_free = atan2(w_n, -w_x)``; the sheet stops it at
 the limit, on the leeward side. When the wind is inside the limit
 (``|delta_free| <= sheet``), the sail streams along the flow at zero angle of
