@@ -101,3 +101,32 @@ def test_cable_carries_bytes_both_ways_and_survives_cut_and_splice(tmp_path: Pat
         finally:
             a.close()
             b.close()
+
+
+def test_bridge_over_a_socket_url_on_loopback() -> None:
+    """A pyserial ``socket://`` URL (a serial-over-TCP adapter) works like a device: commands come through."""
+    import math
+    import socket
+
+    from sail_drivers.bridge.bridge import PortSpec, SerialBridge
+    from sail_drivers.bridge.protocol import RudderCommand
+    from sail_drivers.nmea import Rsa, emit
+
+    servers = {p: socket.create_server(("127.0.0.1", 0)) for p in ("gps", "wind", "compass")}
+    got: list = []
+    bridge = SerialBridge({p: PortSpec(f"socket://127.0.0.1:{s.getsockname()[1]}") for p, s in servers.items()},
+                          on_command=got.append).start()
+    conns = {}
+    try:
+        for p, s in servers.items():
+            s.settimeout(5.0)
+            conns[p], _ = s.accept()
+        conns["gps"].sendall(emit(Rsa(math.radians(7.0)), talker="AG").encode())
+        deadline = time.monotonic() + 3.0
+        while not got and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert got == [RudderCommand(pytest.approx(-math.radians(7.0), abs=1e-3))]
+    finally:
+        bridge.stop()
+        for c in [*conns.values(), *servers.values()]:
+            c.close()
