@@ -31,6 +31,7 @@ from sail_sim.boat import BoatParams
 from sail_sim.params import model_params
 from sail_sim.vpp import newton
 from sail_sim.vpp.balance import NZ, Balance
+from sail_sim.vpp.errors import VppInputError
 from sail_sim.vpp.grid import VppGrid
 from sail_sim.vpp.newton import CONVERGED, FAILED, NO_DRIVE
 from sail_sim.vpp.result import PolarResult
@@ -51,9 +52,15 @@ def sheet_min_rad(boat: BoatParams) -> float:
     return float(getattr(boat.sail, "sheet_min_rad", 0.0))
 
 
-def solving_twa_rad(twa_rad: np.ndarray) -> np.ndarray:
-    """The TWA actually solved for each requested TWA (dead run moved off 180 deg)."""
-    return np.minimum(np.asarray(twa_rad, dtype=float), math.pi - DEAD_RUN_OFFSET_RAD)
+TACK_SIGN = {"port": 1.0, "starboard": -1.0}
+"""Sign of the solved TWA per tack: port tack = wind over the port side = TWA > 0 in body FLU."""
+
+
+def solving_twa_rad(twa_rad: np.ndarray, tack: str = "port") -> np.ndarray:
+    """The signed TWA actually solved for each requested TWA (dead run moved off 180 deg)."""
+    if tack not in TACK_SIGN:
+        raise VppInputError(f"tack {tack!r} is unknown; allowed: {', '.join(TACK_SIGN)}")
+    return TACK_SIGN[tack] * np.minimum(np.asarray(twa_rad, dtype=float), math.pi - DEAD_RUN_OFFSET_RAD)
 
 
 class _Evaluator:
@@ -116,16 +123,17 @@ def _scipy_polish(bal: Balance, sheet_rad: np.ndarray, z: np.ndarray) -> tuple[n
 
 
 def equilibrium_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_tol_rad: float = math.radians(0.25),
-                      progress: Progress | None = None) -> PolarResult:
+                      progress: Progress | None = None, tack: str = "port") -> PolarResult:
     """The equilibrium polar of ``boat`` on ``grid`` (see the module docstring).
 
+    ``tack``: ``port`` (wind over the port side, the default) or ``starboard`` (every trim sign mirrored).
     ``n_scan`` sheet candidates over ``[0, sheet_max]``, then golden section down to
     ``sheet_tol_rad``; ``progress(k)`` is called after each batch of solves.
     """
     t0 = time.perf_counter()
     mp = model_params(boat)
     tws, twa = grid.cells()
-    bal = Balance(mp, tws, solving_twa_rad(twa))
+    bal = Balance(mp, tws, solving_twa_rad(twa, tack))
     ev = _Evaluator(bal, progress)
     search = maximise(ev, bal.n, sheet_min_rad(boat), boat.sheet_max_rad, n_scan=n_scan, tol_rad=sheet_tol_rad)
     sheet = search.sheet_rad
@@ -150,6 +158,6 @@ def equilibrium_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_t
         speed_mps=grid_of(z[:, 0], 0.0), sheet_rad=grid_of(sheet), heel_rad=grid_of(z[:, 3]),
         leeway_rad=grid_of(np.arctan2(z[:, 1], z[:, 0])), rudder_rad=grid_of(z[:, 2]),
         status=status.reshape(shape), wall_s=time.perf_counter() - t0,
-        info={"newton_batches": ev.solves + 1, "sheet_evaluations": search.evaluations,
+        info={"tack": tack, "newton_batches": ev.solves + 1, "sheet_evaluations": search.evaluations,
               "scipy_rejected": int(np.count_nonzero(conv & ~ok))},
     )

@@ -100,15 +100,16 @@ class _Evaluator:
 
 def simulation_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_tol_rad: float = math.radians(0.5),
                      crit: SteadyCriteria = DEFAULT_CRITERIA, batched: bool = True,
-                     progress: Progress | None = None) -> PolarResult:
+                     progress: Progress | None = None, tack: str = "port") -> PolarResult:
     """The simulation polar of ``boat`` on ``grid`` (see the module docstring).
 
+    ``tack``: ``port`` (wind over the port side, the default) or ``starboard``.
     ``progress(k)`` is called with the number of simulated steps of each window.
     """
     t0 = time.perf_counter()
     mp = model_params(boat)
     tws, twa = grid.cells()
-    ev = _Evaluator(mp, tws, solving_twa_rad(twa), crit, batched, progress)
+    ev = _Evaluator(mp, tws, solving_twa_rad(twa, tack), crit, batched, progress)
     search = maximise(ev, tws.size, sheet_min_rad(boat), boat.sheet_max_rad, n_scan=n_scan, tol_rad=sheet_tol_rad)
     status = np.where(ev.best_status < 0, 2, ev.best_status)
     good = status == CONVERGED
@@ -123,7 +124,7 @@ def simulation_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_to
         speed_mps=grid_of(u, 0.0), sheet_rad=grid_of(search.sheet_rad), heel_rad=grid_of(ev.best["heel"]),
         leeway_rad=grid_of(np.arctan2(ev.best["v"], u)), rudder_rad=grid_of(ev.best["rudder"]),
         status=status.reshape(shape), wall_s=time.perf_counter() - t0,
-        info={"batches": ev.batches, "boats_simulated": ev.boats, "steps": ev.steps,
+        info={"tack": tack, "batches": ev.batches, "boats_simulated": ev.boats, "steps": ev.steps,
               "sheet_evaluations": search.evaluations, "max_settle_s": float(np.nanmax(ev.best["settle"]))
               if np.any(np.isfinite(ev.best["settle"])) else math.nan},
     )
