@@ -32,6 +32,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "sail_bringup.cli.open_loop",
     "sail_bringup.cli.mcu",
     "sail_bringup.cli.nmea",
+    "sail_bringup.cli.vpp",
 )
 """Module paths of the subcommands, in the order ``--help`` lists them."""
 
