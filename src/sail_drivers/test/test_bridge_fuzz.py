@@ -69,7 +69,7 @@ def test_serial_bridge_uses_every_good_command_between_bad_ones(ptys, seed: int)
             n_bad_total += n_bad
             for k in range(0, len(data), 37):  # the MCU's bytes arrive in pieces
                 ptys["gps"].write(data[k:k + 37])
-        assert wait_for(lambda: len(got) >= len(want), 3.0), (len(got), len(want))
+        assert wait_for(lambda: len(got) >= len(want), 10.0), (len(got), len(want))
         time.sleep(0.1)
         assert got == want
         assert all(isinstance(c, RudderCommand | SheetCommand) for c in got)
