@@ -19,6 +19,14 @@ A real MCU answers on its rudder period (1 s in paper 2's table 1), which these 
 they are the cost of the link, not of the pilot.
 
     .venv/bin/python bench/hil.py [--samples 400] [--rate-hz 20] [--cpu-s 20] [--mcu-s 20] [--domain 88]
+
+Measured on the 2-core development machine (2026-12-13, load average 7-10 from other jobs; p99 moves
+with the load, p50 hardly), 400 fixes at 20 Hz:
+
+    serial (in-process, ptys)      p50 0.38 ms  p99  2.8 ms
+    mcu (VirtualMcu in the loop)   p50 0.26 ms  p99  4.1 ms
+    total (node, DDS + ptys)       p50 1.5 ms   p99 21-76 ms   (out 0.9 ms / back 0.3 ms at p50)
+    bridge CPU                     1.4 % of one core at the nominal HIL rates, 1.9 % at 20 Hz
 """
 
 from __future__ import annotations
