@@ -101,3 +101,17 @@ def test_waypoints_go_out_as_wpl() -> None:
     parsed = [pynmea2.parse(x) for x in out]
     assert [w.waypoint_id for w in parsed] == ["WP1", "WP2"]
     assert (parsed[1].lat, parsed[1].lat_dir, parsed[1].lon, parsed[1].lon_dir) == ("4822.2000", "N", "00433.6000", "W")
+
+
+def test_non_finite_readings_from_the_graph_are_counted_not_sent() -> None:
+    p = BridgeProtocol()
+    nan, inf = math.nan, math.inf
+    assert p.gps_bytes(GpsReading(0.0, nan, 1.0, 1.0, 0.0), 0.0) == b""
+    assert p.gps_bytes(GpsReading(0.0, 1.0, 1.0, inf, 0.0), 1.0) == b""
+    assert p.wind_bytes(WindReading(0.0, nan, 5.0), 0.0) == b""
+    assert sum(p.send_errors.values()) == 3 and p.sent["RMC"] == 0 and p.sent["MWV"] == 0
+    p.set_attitude(ImuReading(0.0, nan))
+    assert p.compass_in(b"\x50") == b"" and p.port_counts("compass")["bad"] == 1
+    p.set_attitude(ImuReading(0.0, 0.2))
+    assert len(p.compass_in(b"\x50")) == 6  # the next good reading is used
+    assert p.gps_bytes(GpsReading(2.0, 1.0, 1.0, 1.0, 0.0), 2.0) != b""
