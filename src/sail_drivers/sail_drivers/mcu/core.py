@@ -35,8 +35,9 @@ from sail_pilot.waypoints import Mark, Origin
 READY_MESSAGE = "mcu ready"
 READY_PATTERN = r"\bmcu ready\b"
 MISSION_DONE_MESSAGE = "mcu: mission complete"
-WPL_TOLERANCE_M = 1.0
-"""WPL marks within this of the current marks (same count) are the same mission: not re-applied."""
+WPL_TOLERANCE_M = 5.0
+"""WPL marks within this of the current marks (same count) are the same mission: not re-applied (WPL keeps
+1e-4 minutes, 0.2 m; the bridge and the MCU may use different geodetic models for map <-> lat/lon)."""
 
 
 @dataclass(frozen=True)
