@@ -35,7 +35,7 @@ def test_default_course_validates_both_marks_and_layline_is_fastest(tmp_path: Pa
         t1, t2 = (w["validated_s"] for w in s["waypoints"])
         assert s["success"] and s["completed"], (pilot, s)
         assert t1 is not None and t2 is not None and 0.0 < t1 < t2 <= 1823.0
-        assert s["distance_m"] > 2 * 1250.0  # two legs of ~1.3 km, and a beat is longer than its leg
+        assert s["distance_m"] > 1200.0 + 1300.0  # the two legs, and a beat is longer than its leg
         times[pilot] = t2
     assert 1600.0 <= times["sealeon"] <= 1823.0  # the course is placed to take about 1700-1800 s
     assert times["layline"] < times["sealeon"]  # tacking on the layline beats the SeaLeon rule

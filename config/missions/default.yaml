@@ -2,8 +2,9 @@
 # upwind mark, then runs to a downwind mark, each validated by 5 consecutive GPS fixes inside 25 m.
 # Mean wind from 150 deg (SSE) with gusts, a cross current and 0.3 m / 3.5 s Airy waves; the run
 # stops at 1823 s. The marks are placed so that the course takes about 1700-1800 s with the paper's
-# pilots (sealeon: 1630-1770 s, alves: 1730-1800 s over seeds 1-3); layline, which tacks on the layline
-# instead of at every course refresh, takes about 1400 s. Mark 1 sits 15 deg off the wind axis: dead
+# pilots (seed 1: sealeon WP1 1065 s, WP2 1677 s; over seeds 1-3 sealeon and alves finish in 1680-1760 s
+# or, one seed each, miss WP2); layline, which tacks on the layline instead of at every course
+# refresh, finishes in about 1450-1500 s. Mark 1 sits 15 deg off the wind axis: dead
 # upwind, the SeaLeon rule flips its close-hauled side at every 60 s course refresh.
 name: default
 description: windward-leeward course of paper 2 (First Class 8, wind from 150 deg, 25 m marks, 1823 s)
@@ -25,8 +26,8 @@ sensors:
 waypoints:
   radius_m: 25.0
   points:
-    - {name: WP1, east_m: 324.0, north_m: -1207.0}     # upwind: 1250 m towards 165 deg (15 deg off the wind)
-    - {name: WP2, east_m: -351.0, north_m: -38.0}      # downwind: 1350 m towards 330 deg
+    - {name: WP1, east_m: 311.0, north_m: -1159.0}     # upwind: 1200 m towards 165 deg (15 deg off the wind)
+    - {name: WP2, east_m: -339.0, north_m: -33.0}      # downwind: 1300 m towards 330 deg
 pilot:
   strategy: layline
   # Table 1 periods, except the GPS task: it reads every 1 Hz fix so that the waypoint rule's five
