@@ -45,8 +45,7 @@ TOPIC = "/bench/fix"
 def record_step(group: ProcessGroup, env: dict, tmp: Path, rate: int, seconds: float, name: str,
                 sample_rss: bool = False) -> dict:
     out = tmp / f"bag_{name}"
-    rec = group.start_python(f"rec_{name}", RECORDER, ["-o", str(out), "--topics", TOPIC, "--queue-depth", "2000"],
-                             env=env)
+    rec = group.start_python(f"rec_{name}", RECORDER, ["-o", str(out), "--topics", TOPIC], env=env)
     rec.wait_for_log("recording to", 30.0)
     count = int(rate * seconds)
     pub = group.start_python(f"pub_{name}", "bag_procs", [
@@ -97,9 +96,12 @@ def play_timing(group: ProcessGroup, env: dict, tmp: Path) -> dict:
     sub.wait(60.0)
     got = np.asarray(json.loads(out.read_text()), dtype=np.int64).reshape(-1, 2)
     err = timing_errors_ms(stamps, got, 1.0)
+    seq = got[:, 0]
+    first = np.abs((got[:, 1] - got[0, 1]) - (stamps[seq] - stamps[seq[0]])) / 1e6  # anchored on message 0
     return {"sent": len(stamps), "received": len(got), "in_order": bool(np.all(np.diff(got[:, 0]) == 1)),
             "p50_ms": float(np.percentile(err, 50)), "p95_ms": float(np.percentile(err, 95)),
-            "max_ms": float(err.max()), "wall_s": time.monotonic() - t0}
+            "max_ms": float(err.max()), "p95_first_ms": float(np.percentile(first, 95)),
+            "wall_s": time.monotonic() - t0}
 
 
 def main() -> int:
@@ -151,9 +153,10 @@ def main() -> int:
         if not args.skip_play:
             print("\n3. replay timing: 20 s bag at 100 Hz, --rate 1, to a subscriber process", flush=True)
             p = play_timing(g, env, tmp)
-            print(f"received {p['received']} of {p['sent']}, in order: {p['in_order']}; arrival error "
-                  f"p50 {p['p50_ms']:.2f} ms, p95 {p['p95_ms']:.2f} ms, max {p['max_ms']:.2f} ms "
-                  f"(goal p95 < 5 ms: {'met' if p['p95_ms'] < 5.0 else 'NOT met'})")
+            print(f"received {p['received']} of {p['sent']}, in order: {p['in_order']}; arrival error against the "
+                  f"schedule (median latency removed): p50 {p['p50_ms']:.2f} ms, p95 {p['p95_ms']:.2f} ms, "
+                  f"max {p['max_ms']:.2f} ms (goal p95 < 5 ms: {'met' if p['p95_ms'] < 5.0 else 'NOT met'}); "
+                  f"anchored on the first message instead: p95 {p['p95_first_ms']:.2f} ms")
     return 0
 
 
