@@ -15,9 +15,11 @@ STORE = get_typestore(Stores.ROS2_JAZZY)
 T0 = 1_700_000_000_000_000_000
 
 
-def crashed_bag(path, n: int, chunk: int = 4096, split: int = 0, flush_every: int = 0) -> int:
+def crashed_bag(path, n: int, chunk: int = 4096, split: int = 0, flush_every: int = 0,
+                compression: str = "none") -> int:
     """Write n Float64 messages, then stop like a SIGKILL (no footer, no metadata). Returns n."""
-    w = BagWriter(path, WriterSettings(chunk_size_bytes=chunk, max_bag_size_bytes=split, flush_period_s=3600))
+    w = BagWriter(path, WriterSettings(chunk_size_bytes=chunk, max_bag_size_bytes=split, flush_period_s=3600,
+                                       compression=compression))
     w.add_topic(topics.CMD_SAIL.name, topics.CMD_SAIL.type_name)
     for i in range(n):
         w.write(topics.CMD_SAIL.name, T0 + i * 1_000_000,
@@ -80,3 +82,10 @@ def test_recover_refuses_to_overwrite_and_bad_input(tmp_path) -> None:
     with pytest.raises(CorruptBagError, match="no complete message"):
         recover_bag(tmp_path / "junk")
     assert not default_output(tmp_path / "junk").exists()
+
+
+def test_zstd_chunks_recover_too(tmp_path) -> None:
+    crashed_bag(tmp_path / "z", 3000, flush_every=250, compression="zstd")
+    report = recover_bag(tmp_path / "z")
+    assert report.message_count == 3000
+    assert values(report.output) == [float(i) for i in range(3000)]
