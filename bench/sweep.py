@@ -22,6 +22,33 @@ from sail_bringup.sweep import SweepOptions, load_experiment, parse_seeds, run_s
 from sail_bringup.sweep.driver import code_version
 
 
+def _busy(cpu_s: float) -> int:
+    """Burn ``cpu_s`` of CPU time (the control task: pure Python, no I/O, no imports)."""
+    t0, n = time.process_time(), 0
+    while time.process_time() - t0 < cpu_s:
+        n += 1
+    return n
+
+
+def control_ratio(tasks: int = 8, cpu_s: float = 0.5) -> tuple[float, float]:
+    """(wall with 1 process, wall with 2 spawned processes) for ``tasks`` pure-CPU tasks: the speed-up
+    this machine gives a process group right now. Linux shares the CPU between sessions (autogroups),
+    not processes, so on a machine busy with other sessions two workers may get no more than one."""
+    import concurrent.futures as cf
+    import multiprocessing
+
+    t0 = time.perf_counter()
+    for _ in range(tasks):
+        _busy(cpu_s)
+    one = time.perf_counter() - t0
+    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as ex:
+        list(ex.map(_busy, [0.01, 0.01]))  # start both workers before timing
+        t0 = time.perf_counter()
+        list(ex.map(_busy, [cpu_s] * tasks))
+        two = time.perf_counter() - t0
+    return one, two
+
+
 def _cpu_s() -> float:
     """CPU seconds of this process and its reaped children (the pool's workers once it has shut down)."""
     t = os.times()
@@ -60,6 +87,9 @@ def main(argv: list[str] | None = None) -> int:
                   f"{walls[jobs] / len(res.runs):.2f} s/run, {sim:.0f} s simulated "
                   f"({sim / walls[jobs]:.0f}x real time overall); CPU {cpu:.1f} s (this process and its workers), "
                   f"CPU/wall {cpu / walls[jobs]:.2f}; load average {l0:.2f} -> {os.getloadavg()[0]:.2f}", flush=True)
+    one, two = control_ratio()
+    print(f"control (8 x 0.5 s of pure CPU): 1 process {one:.1f} s, 2 processes {two:.1f} s, ratio {two / one:.3f} "
+          f"(what this machine allows right now; ~0.5 on an idle 2-core machine)")
     ref = args.jobs[0]
     for jobs in args.jobs[1:]:
         ratio = walls[jobs] / walls[ref]
