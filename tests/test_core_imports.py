@@ -138,6 +138,20 @@ CORE_MODULES = [
     "sail_bringup.engine.outputs",
     "sail_bringup.engine.metrics",
     "sail_bringup.engine.plots",
+    # sail_sim VPP
+    "sail_sim.vpp",
+    "sail_sim.vpp.errors",
+    "sail_sim.vpp.grid",
+    "sail_sim.vpp.balance",
+    "sail_sim.vpp.newton",
+    "sail_sim.vpp.sheet_search",
+    "sail_sim.vpp.result",
+    "sail_sim.vpp.equilibrium",
+    "sail_sim.vpp.steady",
+    "sail_sim.vpp.simulation",
+    "sail_sim.vpp.compare",
+    "sail_sim.vpp.output",
+    "sail_sim.vpp.plot",
 ]
 
 
