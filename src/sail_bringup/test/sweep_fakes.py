@@ -4,7 +4,8 @@
 trajectory.csv and summary.json. Its results are a deterministic function of the mission, so the tests
 can predict them: the boat sails straight at ``SPEED_MPS`` minus a slowdown that grows with the compass
 period, plus a seed-dependent jitter; a mark farther than ``duration_s`` allows is not reached.
-A mission with ``seed == FAIL_SEED`` raises, to test failed runs.
+A mission with ``seed == FAIL_SEED`` raises, to test failed runs; ``seed == CRASH_SEED`` kills its
+process without a Python error (``os._exit``), to test a dying worker.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from sail_bringup.engine.registry import RunResult
 
 SPEED_MPS = 2.0
 FAIL_SEED = 13
+CRASH_SEED = 66
 
 
 def speed_of(compass_s: float, seed: int) -> float:
@@ -26,6 +28,10 @@ def speed_of(compass_s: float, seed: int) -> float:
 
 
 def fake_engine(mission, out_dir: Path, options) -> RunResult:
+    if mission.seed == CRASH_SEED:
+        import os
+
+        os._exit(3)
     if mission.seed == FAIL_SEED:
         raise RuntimeError(f"fake engine: seed {FAIL_SEED} always fails")
     out = Path(out_dir)

@@ -123,3 +123,11 @@ def test_parallel_sweep_is_byte_identical_to_serial(base: Path, tmp_path: Path) 
     assert a.files["table"].read_bytes() == b.files["table"].read_bytes()
     assert b.n_failed == 0 and len(b.records) == 6
     assert str(tmp_path) not in a.files["results"].read_text()
+
+
+def test_a_worker_that_dies_fails_only_its_own_run(base: Path, tmp_path: Path) -> None:
+    res = run_sweep(_exp(base, seeds=(1, sweep_fakes.CRASH_SEED, 2, 3), periods=(0.5,)), tmp_path / "c",
+                    _opts(jobs=2, plots=False))
+    status = {r["seed"]: (r["status"], r["error"]) for r in _read(res.files["results"])}
+    assert status["66"][0] == "failed" and "worker process died while running it" in status["66"][1]
+    assert [status[s] for s in ("1", "2", "3")] == [("ok", "")] * 3

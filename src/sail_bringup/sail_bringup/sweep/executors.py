@@ -7,7 +7,9 @@ is the text of what killed it (a dead worker, a lost connection). Executors are 
 
 - ``local``: ``--jobs 1`` runs in this process; ``--jobs N`` uses a
   :class:`concurrent.futures.ProcessPoolExecutor` with N ``spawn``-ed processes (no fork of a process
-  that may hold threads).
+  that may hold threads). When a worker dies without a Python error (a crash, a signal, out of
+  memory) the pool breaks and every run in flight is lost: those runs are then retried one per
+  process, so that only the run that kills its process is reported failed.
 - ``dask``: ``dask.distributed.Client(ADDR)`` on an existing scheduler. The workers must have sailbot
   installed and see the output folder at the same path (a shared file system).
 """
@@ -17,6 +19,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import multiprocessing
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from sail_bringup.sweep.errors import SweepError
@@ -38,18 +41,36 @@ def run_local(fn: Callable[[Any], Any], payloads: Sequence[Any], jobs: int = 1,
         for i, p in enumerate(payloads):
             yield i, fn(p), None
         return
-    pool = cf.ProcessPoolExecutor(max_workers=min(jobs, max(1, len(payloads))),
-                                  mp_context=multiprocessing.get_context("spawn"))
+    pending = dict(enumerate(payloads))
+    broken = yield from _pool_round(fn, pending, jobs)
+    for i in broken:  # a worker died (os._exit, a signal, out of memory): find the culprit, one run per process
+        again = yield from _pool_round(fn, {i: pending[i]}, 1)
+        if again:
+            yield i, None, ("worker process died while running it (crash, signal or out of memory; "
+                            "no Python error to report)")
+
+
+def _spawn_pool(workers: int) -> cf.ProcessPoolExecutor:
+    return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+
+
+def _pool_round(fn: Callable[[Any], Any], pending: dict[int, Any], jobs: int) -> Iterator[Outcome]:
+    """Run ``pending`` in one pool, yielding outcomes; returns the indices lost to a broken pool."""
+    pool = _spawn_pool(min(jobs, max(1, len(pending))))
+    broken: list[int] = []
     try:
-        futures = {pool.submit(fn, p): i for i, p in enumerate(payloads)}
+        futures = {pool.submit(fn, p): i for i, p in pending.items()}
         for fut in cf.as_completed(futures):
             exc = fut.exception()
-            if exc is not None:
+            if isinstance(exc, BrokenProcessPool):
+                broken.append(futures[fut])
+            elif exc is not None:
                 yield futures[fut], None, f"worker failed: {type(exc).__name__}: {exc}"
             else:
                 yield futures[fut], fut.result(), None
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+    return sorted(broken)
 
 
 def run_dask(fn: Callable[[Any], Any], payloads: Sequence[Any], jobs: int = 1,
