@@ -18,7 +18,7 @@ positive); distances are metres. Works on floats and numpy arrays.
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -43,7 +43,15 @@ def _out(x: np.ndarray) -> float | np.ndarray:
     return float(x) if np.ndim(x) == 0 else x
 
 
-def _check_latlon(name: str, lat_deg: np.ndarray, lon_deg: np.ndarray) -> None:
+def _is_scalar(*xs: Any) -> bool:
+    return all(type(x) is float or type(x) is int for x in xs)
+
+
+def _check_latlon(name: str, lat_deg: Any, lon_deg: Any) -> None:
+    if _is_scalar(lat_deg, lon_deg) and math.isfinite(lat_deg) and math.isfinite(lon_deg) \
+            and abs(lat_deg) <= 90.0 and abs(lon_deg) <= 540.0:
+        return
+    lat_deg, lon_deg = np.asarray(lat_deg, dtype=float), np.asarray(lon_deg, dtype=float)
     if not np.all(np.isfinite(lat_deg)) or not np.all(np.isfinite(lon_deg)):
         raise GeoError(f"{name}: latitude/longitude must be finite, got lat={lat_deg!r} lon={lon_deg!r}")
     if np.any(np.abs(lat_deg) > 90.0):
@@ -57,38 +65,44 @@ def _check_model(model: str) -> None:
         raise GeoError(f"geo model {model!r} is unknown; allowed: {', '.join(MODELS)}")
 
 
-def _geodetic_to_ecef(lat_rad: np.ndarray, lon_rad: np.ndarray, h_m: np.ndarray | float = 0.0):
-    sl, cl = np.sin(lat_rad), np.cos(lat_rad)
-    n = WGS84_A_M / np.sqrt(1.0 - WGS84_E2 * sl * sl)
-    x = (n + h_m) * cl * np.cos(lon_rad)
-    y = (n + h_m) * cl * np.sin(lon_rad)
+class _Math:
+    """The numpy functions used below, for plain floats (the pilot's and the emulators' hot path)."""
+
+    sin, cos, sqrt, arctan2, hypot = math.sin, math.cos, math.sqrt, math.atan2, math.hypot
+
+
+def _geodetic_to_ecef(lat_rad: Any, lon_rad: Any, h_m: Any = 0.0, xp: Any = np) -> tuple[Any, Any, Any]:
+    sl, cl = xp.sin(lat_rad), xp.cos(lat_rad)
+    n = WGS84_A_M / xp.sqrt(1.0 - WGS84_E2 * sl * sl)
+    x = (n + h_m) * cl * xp.cos(lon_rad)
+    y = (n + h_m) * cl * xp.sin(lon_rad)
     z = (n * (1.0 - WGS84_E2) + h_m) * sl
     return x, y, z
 
 
-def _ecef_to_geodetic(x: np.ndarray, y: np.ndarray, z: np.ndarray):
+def _ecef_to_geodetic(x: Any, y: Any, z: Any, xp: Any = np) -> tuple[Any, Any, Any]:
     """ECEF (m) to geodetic latitude, longitude (rad) and height (m); Bowring plus Newton refinement."""
-    lon = np.arctan2(y, x)
-    p = np.hypot(x, y)
+    lon = xp.arctan2(y, x)
+    p = xp.hypot(x, y)
     ep2 = (WGS84_A_M**2 - WGS84_B_M**2) / WGS84_B_M**2
-    theta = np.arctan2(z * WGS84_A_M, p * WGS84_B_M)
-    lat = np.arctan2(z + ep2 * WGS84_B_M * np.sin(theta) ** 3, p - WGS84_E2 * WGS84_A_M * np.cos(theta) ** 3)
+    theta = xp.arctan2(z * WGS84_A_M, p * WGS84_B_M)
+    lat = xp.arctan2(z + ep2 * WGS84_B_M * xp.sin(theta) ** 3, p - WGS84_E2 * WGS84_A_M * xp.cos(theta) ** 3)
     for _ in range(2):  # Bowring is already ~1e-9 m at the surface; two fixed-point steps make it exact
-        sl = np.sin(lat)
-        n = WGS84_A_M / np.sqrt(1.0 - WGS84_E2 * sl * sl)
-        lat = np.arctan2(z + WGS84_E2 * n * sl, p)
-    sl, cl = np.sin(lat), np.cos(lat)
-    n = WGS84_A_M / np.sqrt(1.0 - WGS84_E2 * sl * sl)
+        sl = xp.sin(lat)
+        n = WGS84_A_M / xp.sqrt(1.0 - WGS84_E2 * sl * sl)
+        lat = xp.arctan2(z + WGS84_E2 * n * sl, p)
+    sl, cl = xp.sin(lat), xp.cos(lat)
+    n = WGS84_A_M / xp.sqrt(1.0 - WGS84_E2 * sl * sl)
     # Height, robust at both the equator and the poles.
     h = p * cl + z * sl - n * (1.0 - WGS84_E2 * sl * sl)
     return lat, lon, h
 
 
-def _enu_basis(lat0_rad: float, lon0_rad: float) -> np.ndarray:
-    """Rows are the east, north and up unit vectors of the tangent plane, in ECEF."""
+def _enu_basis(lat0_rad: float, lon0_rad: float) -> tuple[tuple[float, float, float], ...]:
+    """The east, north and up unit vectors of the tangent plane, in ECEF."""
     sl, cl = math.sin(lat0_rad), math.cos(lat0_rad)
     so, co = math.sin(lon0_rad), math.cos(lon0_rad)
-    return np.array([[-so, co, 0.0], [-sl * co, -sl * so, cl], [cl * co, cl * so, sl]])
+    return ((-so, co, 0.0), (-sl * co, -sl * so, cl), (cl * co, cl * so, sl))
 
 
 def latlon_to_enu(
@@ -105,23 +119,27 @@ def latlon_to_enu(
     Raises :class:`GeoError` on a non-finite or out-of-range latitude.
     """
     _check_model(model)
-    lat = np.asarray(lat_deg, dtype=float)
-    lon = np.asarray(lon_deg, dtype=float)
-    _check_latlon("point", lat, lon)
-    _check_latlon("origin", np.asarray(origin_lat_deg, float), np.asarray(origin_lon_deg, float))
-    dlon_rad = np.radians((lon - origin_lon_deg + 180.0) % 360.0 - 180.0)
+    scalar = _is_scalar(lat_deg, lon_deg)
+    _check_latlon("point", lat_deg, lon_deg)
+    _check_latlon("origin", origin_lat_deg, origin_lon_deg)
+    lat: Any = float(lat_deg) if scalar else np.asarray(lat_deg, dtype=float)
+    lon: Any = float(lon_deg) if scalar else np.asarray(lon_deg, dtype=float)
+    xp: Any = _Math if scalar else np
+    dlon_rad = math.radians(1.0) * ((lon - origin_lon_deg + 180.0) % 360.0 - 180.0)
     if model == "sphere":
-        north = SPHERE_R_M * np.radians(lat - origin_lat_deg)
+        north = SPHERE_R_M * math.radians(1.0) * (lat - origin_lat_deg)
         east = SPHERE_R_M * dlon_rad * math.cos(math.radians(origin_lat_deg))
-        return _out(east), _out(north)
+        return _out(np.asarray(east)), _out(np.asarray(north))
     lat0, lon0 = math.radians(origin_lat_deg), math.radians(origin_lon_deg)
-    x, y, z = _geodetic_to_ecef(np.radians(lat), lon0 + dlon_rad)
-    x0, y0, z0 = _geodetic_to_ecef(np.asarray(lat0), np.asarray(lon0))
-    basis = _enu_basis(lat0, lon0)
-    d = np.stack([x - x0, y - y0, z - z0], axis=-1)
-    east = d @ basis[0]
-    north = d @ basis[1]
-    return _out(east), _out(north)
+    x, y, z = _geodetic_to_ecef(math.radians(1.0) * lat, lon0 + dlon_rad, xp=xp)
+    x0, y0, z0 = _geodetic_to_ecef(lat0, lon0, xp=_Math)
+    (ex, ey, ez), (nx, ny, nz), _ = _enu_basis(lat0, lon0)
+    dx, dy, dz = x - x0, y - y0, z - z0
+    east = dx * ex + dy * ey + dz * ez
+    north = dx * nx + dy * ny + dz * nz
+    if scalar:
+        return float(east), float(north)
+    return _out(np.asarray(east)), _out(np.asarray(north))
 
 
 def enu_to_latlon(
@@ -134,31 +152,43 @@ def enu_to_latlon(
     """Local ``(east_m, north_m)`` around the origin to latitude/longitude (deg); inverse of
     :func:`latlon_to_enu` with the same ``model``. Longitude is wrapped into [-180, 180)."""
     _check_model(model)
-    _check_latlon("origin", np.asarray(origin_lat_deg, float), np.asarray(origin_lon_deg, float))
-    e = np.asarray(east_m, dtype=float)
-    n = np.asarray(north_m, dtype=float)
-    if not np.all(np.isfinite(e)) or not np.all(np.isfinite(n)):
+    _check_latlon("origin", origin_lat_deg, origin_lon_deg)
+    scalar = _is_scalar(east_m, north_m)
+    if scalar:
+        e: Any = float(east_m)
+        n: Any = float(north_m)
+        finite = math.isfinite(e) and math.isfinite(n)
+    else:
+        e, n = np.asarray(east_m, dtype=float), np.asarray(north_m, dtype=float)
+        finite = bool(np.all(np.isfinite(e)) and np.all(np.isfinite(n)))
+    if not finite:
         raise GeoError(f"enu_to_latlon: east/north must be finite, got east={e!r} north={n!r}")
+    xp: Any = _Math if scalar else np
     if model == "sphere":
-        lat = origin_lat_deg + np.degrees(n / SPHERE_R_M)
-        lon = origin_lon_deg + np.degrees(e / (SPHERE_R_M * math.cos(math.radians(origin_lat_deg))))
-        return _out(lat), _out((lon + 180.0) % 360.0 - 180.0)
+        lat = origin_lat_deg + math.degrees(1.0) * (n / SPHERE_R_M)
+        lon = origin_lon_deg + math.degrees(1.0) * (e / (SPHERE_R_M * math.cos(math.radians(origin_lat_deg))))
+        lon = (lon + 180.0) % 360.0 - 180.0
+        return (float(lat), float(lon)) if scalar else (_out(np.asarray(lat)), _out(np.asarray(lon)))
     lat0, lon0 = math.radians(origin_lat_deg), math.radians(origin_lon_deg)
-    basis = _enu_basis(lat0, lon0)
-    origin = np.array(_geodetic_to_ecef(np.asarray(lat0), np.asarray(lon0)), dtype=float)
-    up_m = np.zeros_like(e + n)
+    (ex, ey, ez), (nx, ny, nz), (ux, uy, uz) = _enu_basis(lat0, lon0)
+    x0, y0, z0 = _geodetic_to_ecef(lat0, lon0, xp=_Math)
+    up_m: Any = 0.0 if scalar else np.zeros_like(e + n)
+
+    def point(up: Any) -> tuple[Any, Any, Any]:
+        return (x0 + e * ex + n * nx + up * ux, y0 + e * ey + n * ny + up * uy, z0 + e * ez + n * nz + up * uz)
+
     for _ in range(6):  # Newton on the up offset so that the point lies on the ellipsoid (h = 0)
-        p = origin + e[..., None] * basis[0] + n[..., None] * basis[1] + up_m[..., None] * basis[2]
-        lat, lon, h = _ecef_to_geodetic(p[..., 0], p[..., 1], p[..., 2])
-        # dh/du = cos(angle between local normal and origin's up) ~ the dot product of the two normals
-        normal = np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1)
-        up_m = up_m - h / (normal @ basis[2])
-        if np.all(np.abs(h) < 1e-7):
+        lat, lon, h = _ecef_to_geodetic(*point(up_m), xp=xp)
+        # dh/du = the dot product of the local normal with the origin's up axis
+        cos_lat = xp.cos(lat)
+        up_m = up_m - h / (cos_lat * xp.cos(lon) * ux + cos_lat * xp.sin(lon) * uy + xp.sin(lat) * uz)
+        if (abs(h) < 1e-7) if scalar else bool(np.all(np.abs(h) < 1e-7)):
             break
-    p = origin + e[..., None] * basis[0] + n[..., None] * basis[1] + up_m[..., None] * basis[2]
-    lat, lon, _ = _ecef_to_geodetic(p[..., 0], p[..., 1], p[..., 2])
-    lon_deg = (np.degrees(lon) + 180.0) % 360.0 - 180.0
-    return _out(np.degrees(lat)), _out(lon_deg)
+    lat, lon, _ = _ecef_to_geodetic(*point(up_m), xp=xp)
+    lat_deg, lon_deg = math.degrees(1.0) * lat, (math.degrees(1.0) * lon + 180.0) % 360.0 - 180.0
+    if scalar:
+        return float(lat_deg), float(lon_deg)
+    return _out(np.asarray(lat_deg)), _out(np.asarray(lon_deg))
 
 
 def distance_m(lat1_deg: float, lon1_deg: float, lat2_deg: float, lon2_deg: float) -> float:
