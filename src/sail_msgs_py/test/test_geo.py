@@ -95,3 +95,15 @@ def test_bad_input_is_a_clear_error(args: tuple[float, ...], match: str) -> None
 def test_unknown_model() -> None:
     with pytest.raises(GeoError, match="allowed: wgs84, sphere"):
         latlon_to_enu(0.0, 0.0, 0.0, 0.0, model="flat")  # type: ignore[arg-type]
+
+
+@settings(max_examples=100, deadline=None)
+@given(origins, offsets)
+def test_scalar_fast_path_equals_the_array_path(origin: tuple[float, float], off: tuple[float, float]) -> None:
+    lat_s, lon_s = enu_to_latlon(off[0], off[1], *origin)
+    lat_a, lon_a = enu_to_latlon(np.array([off[0]]), np.array([off[1]]), *origin)
+    assert isinstance(lat_s, float) and lat_s == pytest.approx(lat_a[0], abs=1e-12)
+    assert lon_s == pytest.approx(lon_a[0], abs=1e-12)
+    e_s, n_s = latlon_to_enu(lat_s, lon_s, *origin)
+    e_a, n_a = latlon_to_enu(np.array([lat_s]), np.array([lon_s]), *origin)
+    assert e_s == pytest.approx(e_a[0], abs=1e-9) and n_s == pytest.approx(n_a[0], abs=1e-9)
