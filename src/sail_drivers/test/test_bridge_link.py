@@ -121,8 +121,11 @@ def test_bridge_over_a_socket_url_on_loopback() -> None:
         for p, s in servers.items():
             s.settimeout(5.0)
             conns[p], _ = s.accept()
+        deadline = time.monotonic() + 5.0
+        while not bridge.links["gps"].connected and time.monotonic() < deadline:
+            time.sleep(0.01)  # pyserial's socket open drops what arrived before it finished (a UART would too)
         conns["gps"].sendall(emit(Rsa(math.radians(7.0)), talker="AG").encode())
-        deadline = time.monotonic() + 3.0
+        deadline = time.monotonic() + 5.0
         while not got and time.monotonic() < deadline:
             time.sleep(0.01)
         assert got == [RudderCommand(pytest.approx(-math.radians(7.0), abs=1e-3))]
