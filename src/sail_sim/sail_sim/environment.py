@@ -71,8 +71,10 @@ class Environment:
     current: UniformCurrent | StationCurrent = field(default_factory=UniformCurrent)
     wave: AiryWave = field(default_factory=AiryWave)
 
-    def __post_init__(self) -> None:
-        self.wave_vector = self.wave.as_vector()
+    @property
+    def wave_vector(self) -> np.ndarray:
+        """The wave train as the kernels take it (:meth:`sail_sim.waves.AiryWave.as_vector`)."""
+        return self.wave.as_vector()
 
     def sample(self, t_s: float, east_m: np.ndarray | float, north_m: np.ndarray | float) -> EnvSample:
         """Wind and current at N ENU positions (m) at time ``t_s`` (s), plus the wave train."""
