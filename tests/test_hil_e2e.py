@@ -79,17 +79,18 @@ def test_mcu_and_bridge_over_ptys_close_the_loop_with_the_right_signs(node_procs
                     k += 1
                     probe.spin_for(0.025)
 
-            sail_for(0.0, 4.0)  # the first course is selected at 10 s of MCU time (0.5 s wall)
+            sail_for(0.0, 5.0)  # the first course is selected at 10 s of MCU time (0.5 s wall)
             north = [m.data for m in rudder]
             rudder.clear()
-            sail_for(120.0, 4.0)
+            sail_for(120.0, 5.0)
             east_south_east = [m.data for m in rudder]
             probe.spin_for(0.5)
             probe.close()
-        assert len(north) > 30 and len(east_south_east) > 30
+        why = f"rudder north {north[-25:]}, ese {east_south_east[-25:]}; MCU log: {mcu.tail(8)}"
+        assert len(north) > 30 and len(east_south_east) > 30, why
         # heading 0 deg, desired ~60 deg: turn to starboard = negative /cmd/rudder (saturates at -35 deg)
-        assert north[-1] < -math.radians(20.0) and sum(r < 0 for r in north[-20:]) == 20
-        assert east_south_east[-1] > math.radians(20.0) and sum(r > 0 for r in east_south_east[-20:]) == 20
+        assert north[-1] < -math.radians(20.0) and sum(r < 0 for r in north[-20:]) == 20, why
+        assert east_south_east[-1] > math.radians(20.0) and sum(r > 0 for r in east_south_east[-20:]) == 20, why
         assert sail and all(0.0 <= m.data <= math.pi / 2 for m in sail)
         last = {s.name: {kv.key: kv.value for kv in s.values} for s in status[-1].status}
         assert last["serial_bridge: commands"]["timed_out"] == "False"
