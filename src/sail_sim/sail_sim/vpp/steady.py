@@ -101,41 +101,59 @@ class SteadyRun:
     steps: int
 
 
+def _simulator(mp: ModelParams, tws: np.ndarray, twa: np.ndarray, st: np.ndarray, rudder: np.ndarray,
+               sheet: np.ndarray, dt_s: float, t_s: float) -> Simulator:
+    """A batch Simulator of these boats (per-boat wind), reset to ``st`` (N, NX) on heading ``st[:, IYAW]``."""
+    env = Environment(wind=WindField(CellWind(true_wind_body(tws, twa))))  # type: ignore[arg-type]
+    sim = Simulator(mp, env, n_boats=int(tws.size), dt_s=dt_s)
+    sim.reset(yaw_enu_rad=st[:, m.IYAW], u_mps=st[:, m.IU], v_mps=st[:, m.IV], r_radps=st[:, m.IR],
+              heel_rad=st[:, m.IPHI], p_radps=st[:, m.IP], rudder_rad=rudder, sheet_rad=sheet, t_s=t_s)
+    return sim
+
+
 def sail_to_steady(mp: ModelParams, tws_mps: np.ndarray, twa_rad: np.ndarray, sheet_rad: np.ndarray,
                    state0: np.ndarray, rudder0_rad: np.ndarray, integral0: np.ndarray,
                    crit: SteadyCriteria = DEFAULT_CRITERIA, progress: Progress | None = None) -> SteadyRun:
     """Simulate every boat (one per entry of the (N,) inputs) until all are steady; see the module docstring.
 
     ``state0`` (N, NX) are the start states (their yaw is set to 0, their position to the origin).
+    Once half the batch is classified, the rest goes on in a new, smaller batch (same states,
+    same clock), so a few slow boats do not keep the whole batch stepping.
     """
     n = int(np.size(tws_mps))
-    env = Environment(wind=WindField(CellWind(true_wind_body(tws_mps, twa_rad))))  # type: ignore[arg-type]
-    sim = Simulator(mp, env, n_boats=n, dt_s=crit.dt_s)
-    st = np.array(state0, dtype=float)
-    sim.reset(yaw_enu_rad=0.0, u_mps=st[:, m.IU], v_mps=st[:, m.IV], r_radps=st[:, m.IR],
-              heel_rad=st[:, m.IPHI], p_radps=st[:, m.IP], rudder_rad=rudder0_rad, sheet_rad=sheet_rad)
+    tws_all = np.asarray(tws_mps, dtype=float)
+    twa_all = np.asarray(twa_rad, dtype=float)
+    sheet_all = np.ascontiguousarray(sheet_rad, dtype=float)
+    st0 = np.array(state0, dtype=float)
+    st0[:, m.IE] = st0[:, m.IN] = st0[:, m.IYAW] = 0.0
     g = PidGains.for_boat(mp)
-    rmax = mp.boat.rudder_max_rad
-    i_max = rmax / g.ki
+    i_max = mp.boat.rudder_max_rad / g.ki
     integral = np.clip(np.array(integral0, dtype=float), -i_max, i_max)
-    sheet = np.ascontiguousarray(sheet_rad, dtype=float)
     nw = max(1, round(crit.window_s / crit.dt_s))
     hs = mp.boat.hull_speed_mps
+    dt = crit.dt_s
     status = np.full(n, FAILED)
     done = np.zeros(n, dtype=bool)
     out = {k: np.full(n, math.nan) for k in ("u", "v", "heel", "rudder", "t")}
-    acc = np.zeros((4, n))
+    final_state = st0.copy()
+    final_rudder = np.array(rudder0_rad, dtype=float)
     prev_u = np.full(n, math.nan)
     max_steps = round(crit.max_time_s / crit.dt_s)
-    state = sim.state
-    dt = crit.dt_s
+    idx = np.arange(n)
+    sim = _simulator(mp, tws_all, twa_all, st0, final_rudder, sheet_all, dt, 0.0)
+    sheet = sheet_all
+    integ = integral
+    acc = np.zeros((4, n))
     k = 0
-    while k < max_steps and not np.all(done):
+    batch_steps = 0
+    while k < max_steps and idx.size:
+        state = sim.state
         err = -state[:, m.IYAW]
-        integral = np.clip(integral + err * dt, -i_max, i_max)
-        cmd = g.kp * err + g.ki * integral - g.kd * state[:, m.IR]
-        sim.step(cmd, sheet)
+        integ = np.clip(integ + err * dt, -i_max, i_max)
+        sim.step(g.kp * err + g.ki * integ - g.kd * state[:, m.IR], sheet)
         k += 1
+        batch_steps += 1
+        state = sim.state
         acc[0] += state[:, m.IU]
         acc[1] += state[:, m.IV]
         acc[2] += state[:, m.IPHI]
@@ -145,20 +163,38 @@ def sail_to_steady(mp: ModelParams, tws_mps: np.ndarray, twa_rad: np.ndarray, sh
         mean = acc / nw
         acc[:] = 0.0
         u = mean[0]
-        du = np.abs(u - prev_u)
+        pu = prev_u[idx]
         tol = crit.speed_tol_frac * np.maximum(np.abs(u), 0.1 * hs)
         on_course = np.abs(state[:, m.IYAW]) < crit.heading_tol_rad
-        steady = ~done & (du < tol) & on_course
-        no_drive = ~done & ~steady & (u < crit.no_drive_frac * hs) & (u - prev_u <= tol)
+        steady = (np.abs(u - pu) < tol) & on_course
+        no_drive = ~steady & (u < crit.no_drive_frac * hs) & (u - pu <= tol)
         for mask, code in ((steady, CONVERGED), (no_drive, NO_DRIVE)):
-            status[mask] = code
+            gi = idx[mask]
+            status[gi] = code
             for key, row in (("u", 0), ("v", 1), ("heel", 2), ("rudder", 3)):
-                out[key][mask] = mean[row][mask]
-            out["t"][mask] = k * dt
-        done |= steady | no_drive
-        prev_u = u
+                out[key][gi] = mean[row][mask]
+            out["t"][gi] = k * dt
+        fin = steady | no_drive
+        gi = idx[fin]
+        done[gi] = True
+        final_state[gi] = state[fin]
+        final_rudder[gi] = sim.rudder_rad[fin]
+        integral[gi] = integ[fin]
+        prev_u[idx] = u
         if progress is not None:
             progress(nw)
+        keep = ~fin
+        if np.any(fin) and 0 < np.count_nonzero(keep) <= idx.size // 2:
+            idx, st, rud, integ = idx[keep], state[keep].copy(), sim.rudder_rad[keep].copy(), integ[keep]
+            sheet = sheet_all[idx]
+            sim = _simulator(mp, tws_all[idx], twa_all[idx], st, rud, sheet, dt, sim.t_s)
+            acc = np.zeros((4, idx.size))
+        elif not np.any(keep):
+            idx = idx[keep]
+    if idx.size:  # not steady by max_time_s: failed, but keep where they got to
+        final_state[idx] = sim.state
+        final_rudder[idx] = sim.rudder_rad
+        integral[idx] = integ
     out["u"][status == NO_DRIVE] = 0.0
-    return SteadyRun(status, out["u"], out["v"], out["heel"], out["rudder"], out["t"], sim.state.copy(),
-                     sim.rudder_rad.copy(), integral, k)
+    return SteadyRun(status, out["u"], out["v"], out["heel"], out["rudder"], out["t"], final_state,
+                     final_rudder, integral, batch_steps)
