@@ -37,7 +37,9 @@ def ros_session(args: Sequence[str] | None = None) -> Iterator[None]:
     try:
         yield
     finally:
-        rclpy.try_shutdown()
+        # A signal may already have shut the context down (rclpy's handler and KeyboardInterrupt race).
+        with contextlib.suppress(Exception):
+            rclpy.try_shutdown()
 
 
 def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> int:
@@ -57,7 +59,13 @@ def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> 
                 print(f"error: {exc}", file=sys.stderr, flush=True)
                 return EXIT_BAD_PARAMETER
             node.get_logger().info(READY_MESSAGE)
-            rclpy.spin(node)
+            try:
+                rclpy.spin(node)
+            except Exception:
+                if rclpy.ok():
+                    raise
+                # the context was shut down under a callback (SIGINT/SIGTERM while a message was being
+                # taken): that is a normal stop, not a crash
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
