@@ -158,6 +158,7 @@ def equilibrium_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_t
         speed_mps=grid_of(z[:, 0], 0.0), sheet_rad=grid_of(sheet), heel_rad=grid_of(z[:, 3]),
         leeway_rad=grid_of(np.arctan2(z[:, 1], z[:, 0])), rudder_rad=grid_of(z[:, 2]),
         status=status.reshape(shape), wall_s=time.perf_counter() - t0,
-        info={"tack": tack, "newton_batches": ev.solves + 1, "sheet_evaluations": search.evaluations,
+        info={"tack": tack, "boat_file": boat.source_path,
+              "newton_batches": ev.solves + 1, "sheet_evaluations": search.evaluations,
               "scipy_rejected": int(np.count_nonzero(conv & ~ok))},
     )

@@ -16,6 +16,7 @@ The format is the one :class:`sail_pilot.polar.Polar` reads (DESIGN section 6):
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import math
 from importlib import metadata
@@ -30,13 +31,25 @@ from sail_sim.vpp.result import PolarResult
 FORMAT = "sailbot-polar/1"
 
 
-def model_version() -> str:
-    """``sail_sim <version> kernels <sha1 of the kernel sources, 12 hex>``: which physics made a polar."""
+def model_version(boat_file: str = "") -> str:
+    """Which physics made a polar: ``sail_sim <version> kernels <h> params <h> boat <h>``.
+
+    Each ``<h>`` is 12 hex digits of a SHA-1: the numba kernel sources, ``params.py`` and
+    ``boat.py`` (the derived coefficients), and the boat file's bytes (``-`` when unknown).
+    """
     try:
         ver = metadata.version("sail_sim")
     except metadata.PackageNotFoundError:
         ver = "unknown"
-    return f"sail_sim {ver} kernels {sources_digest()[:12]}"
+    here = Path(__file__).resolve().parents[1]
+    ph = hashlib.sha1()
+    for name in ("params.py", "boat.py"):
+        ph.update((here / name).read_bytes())
+    try:
+        bh = hashlib.sha1(Path(boat_file).read_bytes()).hexdigest()[:12] if boat_file else "-"
+    except OSError:
+        bh = "-"
+    return f"sail_sim {ver} kernels {sources_digest()[:12]} params {ph.hexdigest()[:12]} boat {bh}"
 
 
 def _cells(a: np.ndarray) -> list[list[float | None]]:
@@ -50,7 +63,8 @@ def _num(x: float) -> float | None:
 def polar_document(res: PolarResult, extra: dict[str, Any] | None = None) -> dict[str, Any]:
     """The JSON document of ``res`` (see the module docstring)."""
     doc: dict[str, Any] = {
-        "format": FORMAT, "boat": res.boat, "method": res.method, "model_version": model_version(),
+        "format": FORMAT, "boat": res.boat, "method": res.method,
+        "model_version": model_version(res.info.get("boat_file", "")),
         "tws_mps": [round(float(x), 9) for x in res.grid.tws_mps],
         "twa_deg": [round(float(x), 6) for x in res.grid.twa_deg],
         "boat_speed_mps": _cells(res.speed_mps), "sheet_rad": _cells(res.sheet_rad),

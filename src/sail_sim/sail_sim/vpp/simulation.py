@@ -124,7 +124,8 @@ def simulation_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_to
         speed_mps=grid_of(u, 0.0), sheet_rad=grid_of(search.sheet_rad), heel_rad=grid_of(ev.best["heel"]),
         leeway_rad=grid_of(np.arctan2(ev.best["v"], u)), rudder_rad=grid_of(ev.best["rudder"]),
         status=status.reshape(shape), wall_s=time.perf_counter() - t0,
-        info={"tack": tack, "batches": ev.batches, "boats_simulated": ev.boats, "steps": ev.steps,
+        info={"tack": tack, "boat_file": boat.source_path,
+              "batches": ev.batches, "boats_simulated": ev.boats, "steps": ev.steps,
               "sheet_evaluations": search.evaluations, "max_settle_s": float(np.nanmax(ev.best["settle"]))
               if np.any(np.isfinite(ev.best["settle"])) else math.nan},
     )
