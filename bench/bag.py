@@ -127,7 +127,9 @@ def main() -> int:
             r = record_step(g, env, tmp, rate, args.step_s, f"r{rate}")
             reached = r["pub_rate_hz"] >= 0.97 * rate
             ok = r["missing"] == 0 and r["published"] > 0
-            flag = "ok" if ok and reached else ("publisher too slow" if not reached else "LOSS")
+            flag = "LOSS" if not ok else ("ok" if reached else "publisher too slow")
+            if not ok and not reached:
+                flag += " (publisher also fell short of the target)"
             print(f"{rate:>9} {r['pub_rate_hz']:>8.0f} {r['published']:>10} {r['recorded']:>9} {r['missing']:>8} "
                   f"{r['recorder_cpu_pct']:>6.0f} {r['bytes_per_msg']:>6.0f}  {flag}", flush=True)
             if ok and reached and not failed:
