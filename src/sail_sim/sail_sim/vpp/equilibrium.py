@@ -35,12 +35,15 @@ from sail_sim.vpp.errors import VppInputError
 from sail_sim.vpp.grid import VppGrid
 from sail_sim.vpp.newton import CONVERGED, FAILED, NO_DRIVE
 from sail_sim.vpp.result import PolarResult
-from sail_sim.vpp.sheet_search import maximise
+from sail_sim.vpp.sheet_search import ease, maximise
 
 TOL = 1e-8
 """Largest scaled residual (force / (rho_air A_sail TWS^2 / 2)) of a converged cell."""
 DEAD_RUN_OFFSET_RAD = math.radians(1.0)
 """Dead-run cells are solved this far off 180 deg (see the module docstring)."""
+EASE_KEEP_FRAC = 0.99
+"""The reported trim is eased out from the fastest one while the speed stays >= this fraction of the best
+(:func:`sail_sim.vpp.sheet_search.ease`): away from the stall edge, at most 1 % slower."""
 FRESH_STARTS = (0.3, 0.9)
 """Fresh Newton starts, as fractions of hull speed."""
 
@@ -123,10 +126,12 @@ def _scipy_polish(bal: Balance, sheet_rad: np.ndarray, z: np.ndarray) -> tuple[n
 
 
 def equilibrium_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_tol_rad: float = math.radians(0.25),
-                      progress: Progress | None = None, tack: str = "port") -> PolarResult:
+                      progress: Progress | None = None, tack: str = "port",
+                      keep_frac: float | None = EASE_KEEP_FRAC) -> PolarResult:
     """The equilibrium polar of ``boat`` on ``grid`` (see the module docstring).
 
     ``tack``: ``port`` (wind over the port side, the default) or ``starboard`` (every trim sign mirrored).
+    ``keep_frac``: ease the trim while the speed stays above this fraction of the best; None: the fastest trim.
     ``n_scan`` sheet candidates over ``[0, sheet_max]``, then golden section down to
     ``sheet_tol_rad``; ``progress(k)`` is called after each batch of solves.
     """
@@ -136,6 +141,9 @@ def equilibrium_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_t
     bal = Balance(mp, tws, solving_twa_rad(twa, tack))
     ev = _Evaluator(bal, progress)
     search = maximise(ev, bal.n, sheet_min_rad(boat), boat.sheet_max_rad, n_scan=n_scan, tol_rad=sheet_tol_rad)
+    fastest = search.speed_mps
+    if keep_frac is not None and keep_frac < 1.0:
+        search = ease(ev, search, boat.sheet_max_rad, keep_frac)
     sheet = search.sheet_rad
     # the final balance at the best sheet, from the best solution seen, then alone with scipy
     sol = newton.solve(bal, sheet, ev.best_z, tol=TOL)
@@ -158,7 +166,8 @@ def equilibrium_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_t
         speed_mps=grid_of(z[:, 0], 0.0), sheet_rad=grid_of(sheet), heel_rad=grid_of(z[:, 3]),
         leeway_rad=grid_of(np.arctan2(z[:, 1], z[:, 0])), rudder_rad=grid_of(z[:, 2]),
         status=status.reshape(shape), wall_s=time.perf_counter() - t0,
-        info={"tack": tack, "boat_file": boat.source_path,
+        info={"tack": tack, "boat_file": boat.source_path, "keep_frac": keep_frac,
+              "fastest_speed_mps": np.where(np.isfinite(fastest), fastest, -1.0).reshape(shape).round(6).tolist(),
               "newton_batches": ev.solves + 1, "sheet_evaluations": search.evaluations,
               "scipy_rejected": int(np.count_nonzero(conv & ~ok))},
     )

@@ -83,3 +83,34 @@ def maximise(evaluate: Evaluate, n_cells: int, sheet_min_rad: float, sheet_max_r
     hi = cand[np.minimum(k + 1, n_scan - 1)]
     res = golden(evaluate, lo, hi, tol_rad, cand[k], best_speed)
     return SheetSearch(res.sheet_rad, res.speed_mps, res.evaluations + n_scan)
+
+
+def ease(evaluate: Evaluate, best: SheetSearch, sheet_max_rad: float, keep_frac: float, n_iter: int = 10
+         ) -> SheetSearch:
+    """From the fastest sheet, ease out as far as the speed stays >= ``keep_frac`` of the best (bisection).
+
+    The fastest trim of a steady VPP sits at the edge of the sail's stall, where a
+    gust, a wave or a slow boat after a tack stalls it and the boat falls onto its
+    slow balance; a sailor eases until the speed starts to drop. Returns the eased
+    sheet and the speed there (never below ``keep_frac * best``); cells without a
+    best speed keep theirs.
+    """
+    lo = best.sheet_rad.copy()  # speed(lo) >= target
+    hi = np.full_like(lo, sheet_max_rad)
+    target = keep_frac * best.speed_mps
+    speed_lo = best.speed_mps.copy()
+    ok = np.isfinite(best.speed_mps) & (best.speed_mps > 0.0)
+    f_hi = _one(evaluate, hi)
+    at_max = ok & np.isfinite(f_hi) & (f_hi >= target)
+    lo[at_max], speed_lo[at_max] = hi[at_max], f_hi[at_max]
+    n_eval = 1
+    for _ in range(n_iter):
+        mid = 0.5 * (lo + hi)
+        f = _one(evaluate, mid)
+        n_eval += 1
+        up = ok & ~at_max & np.isfinite(f) & (f >= target)
+        lo[up], speed_lo[up] = mid[up], f[up]
+        down = ok & ~at_max & ~up
+        hi[down] = mid[down]
+    return SheetSearch(np.where(ok, lo, best.sheet_rad), np.where(ok, speed_lo, best.speed_mps),
+                       best.evaluations + n_eval)

@@ -27,11 +27,11 @@ import numpy as np
 from sail_sim import model as m
 from sail_sim.boat import BoatParams
 from sail_sim.params import ModelParams, model_params
-from sail_sim.vpp.equilibrium import sheet_min_rad, solving_twa_rad
+from sail_sim.vpp.equilibrium import EASE_KEEP_FRAC, sheet_min_rad, solving_twa_rad
 from sail_sim.vpp.grid import VppGrid
 from sail_sim.vpp.newton import CONVERGED, NO_DRIVE
 from sail_sim.vpp.result import PolarResult
-from sail_sim.vpp.sheet_search import maximise
+from sail_sim.vpp.sheet_search import ease, maximise
 from sail_sim.vpp.steady import DEFAULT_CRITERIA, SteadyCriteria, SteadyRun, sail_to_steady
 
 START_FRAC_HULL_SPEED = 0.6
@@ -75,6 +75,11 @@ class _Evaluator:
                 "integral")}
         return SteadyRun(**cat, steps=sum(r.steps for r in runs))
 
+    def final(self, sheet_rad: np.ndarray) -> SteadyRun:
+        """One more run of every cell at its chosen sheet (N,), from its warm start: the reported trim."""
+        cells = np.arange(self.tws.size)
+        return self._run(cells, sheet_rad) if self.batched else self._run_one_by_one(cells, sheet_rad)
+
     def __call__(self, sheet_rad: np.ndarray) -> np.ndarray:
         k, n = sheet_rad.shape
         cells = np.tile(np.arange(n), k)
@@ -100,10 +105,13 @@ class _Evaluator:
 
 def simulation_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_tol_rad: float = math.radians(0.5),
                      crit: SteadyCriteria = DEFAULT_CRITERIA, batched: bool = True,
-                     progress: Progress | None = None, tack: str = "port") -> PolarResult:
+                     progress: Progress | None = None, tack: str = "port",
+                     keep_frac: float | None = EASE_KEEP_FRAC) -> PolarResult:
     """The simulation polar of ``boat`` on ``grid`` (see the module docstring).
 
-    ``tack``: ``port`` (wind over the port side, the default) or ``starboard``.
+    ``tack``: ``port`` (wind over the port side, the default) or ``starboard``; ``keep_frac``: ease the
+    trim from the fastest while the speed stays above this fraction of it, as the equilibrium method does.
+    The reported trim and speed come from a last batch sailed at the chosen sheets.
     ``progress(k)`` is called with the number of simulated steps of each window.
     """
     t0 = time.perf_counter()
@@ -111,21 +119,26 @@ def simulation_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_to
     tws, twa = grid.cells()
     ev = _Evaluator(mp, tws, solving_twa_rad(twa, tack), crit, batched, progress)
     search = maximise(ev, tws.size, sheet_min_rad(boat), boat.sheet_max_rad, n_scan=n_scan, tol_rad=sheet_tol_rad)
-    status = np.where(ev.best_status < 0, 2, ev.best_status)
+    fastest = search.speed_mps
+    if keep_frac is not None and keep_frac < 1.0:
+        search = ease(ev, search, boat.sheet_max_rad, keep_frac)
+    fin = ev.final(search.sheet_rad)
+    status = fin.status.copy()
     good = status == CONVERGED
     shape = grid.shape
-    u = np.where(np.isfinite(search.speed_mps), search.speed_mps, math.nan)
+    u = np.where(status == NO_DRIVE, 0.0, fin.u_mps)
 
     def grid_of(x: np.ndarray, fill_no_drive: float = math.nan) -> np.ndarray:
         return np.where(good, x, np.where(status == NO_DRIVE, fill_no_drive, math.nan)).reshape(shape)
 
     return PolarResult(
         boat=boat.name, method="simulation" if batched else "simulation-sequential", grid=grid,
-        speed_mps=grid_of(u, 0.0), sheet_rad=grid_of(search.sheet_rad), heel_rad=grid_of(ev.best["heel"]),
-        leeway_rad=grid_of(np.arctan2(ev.best["v"], u)), rudder_rad=grid_of(ev.best["rudder"]),
+        speed_mps=grid_of(u, 0.0), sheet_rad=grid_of(search.sheet_rad), heel_rad=grid_of(fin.heel_rad),
+        leeway_rad=grid_of(np.arctan2(fin.v_mps, u)), rudder_rad=grid_of(fin.rudder_rad),
         status=status.reshape(shape), wall_s=time.perf_counter() - t0,
-        info={"tack": tack, "boat_file": boat.source_path,
+        info={"tack": tack, "boat_file": boat.source_path, "keep_frac": keep_frac,
+              "fastest_speed_mps": np.where(np.isfinite(fastest), fastest, -1.0).reshape(shape).round(6).tolist(),
               "batches": ev.batches, "boats_simulated": ev.boats, "steps": ev.steps,
-              "sheet_evaluations": search.evaluations, "max_settle_s": float(np.nanmax(ev.best["settle"]))
-              if np.any(np.isfinite(ev.best["settle"])) else math.nan},
+              "sheet_evaluations": search.evaluations, "max_settle_s": float(np.nanmax(fin.settle_s))
+              if np.any(np.isfinite(fin.settle_s)) else math.nan},
     )
