@@ -20,6 +20,7 @@ def _run(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess[str]
     return subprocess.run([*SAILBOT, *args], capture_output=True, text=True, timeout=timeout)
 
 
+@pytest.mark.slow
 def test_both_methods_write_the_three_files_that_the_pilot_loads(tmp_path: Path) -> None:
     out = tmp_path / "vpp"
     res = _run("--boat", "robot_1m8", "--tws-kn", "6,12", "--twa-deg", "20,45,90,135,180", "--method", "both",
