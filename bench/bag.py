@@ -145,7 +145,8 @@ def main() -> int:
         if len(rss) >= 4:
             half = rss[len(rss) // 2:]
             slope = np.polyfit(half[:, 0] / 60.0, half[:, 1], 1)[0]
-            print(f"recorded {r['recorded']} of {r['published']} (missing {r['missing']}: "
+            print(f"recorded {r['recorded']} of {r['published']} (missing {r['missing']}, DDS-reported lost "
+                  f"{r['dds_lost']}: "
                   f"{'zero loss held' if r['missing'] == 0 else 'LOSS over the long run'}), "
                   f"bag {r['recorded'] * r['bytes_per_msg'] / 2**20:.0f} MiB")
             print(f"recorder RSS: start {rss[0, 1]:.1f} MiB, after 10 % {rss[len(rss) // 10, 1]:.1f} MiB, "

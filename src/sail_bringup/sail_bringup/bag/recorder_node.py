@@ -217,6 +217,12 @@ class BagRecorder(Node):
         if self._closed:
             return
         self._closed = True
+        # Messages DDS delivered but the executor had not handed over yet are still ours to write.
+        for topic in list(self._subs):
+            try:
+                self._drain(topic)
+            except SystemExit:  # a write error while draining: finish what is on disk
+                break
         try:
             summary = self.writer.close()
         except BagWriteError as exc:
