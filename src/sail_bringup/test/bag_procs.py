@@ -105,7 +105,7 @@ def sub(args: argparse.Namespace) -> int:
                 now = time.monotonic()
                 if len(got) != n:
                     last = now
-                elif now - (last if got else start) > args.idle_timeout:
+                elif (got and now - last > args.idle_timeout) or (not got and now - start > args.start_timeout):
                     break
         except KeyboardInterrupt:
             pass
@@ -128,7 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--min-subs", type=int, default=1)
     p.add_argument("--settle", type=float, default=0.3)
     p.add_argument("--linger", type=float, default=5.0)
-    p.add_argument("--idle-timeout", type=float, default=10.0)
+    p.add_argument("--idle-timeout", type=float, default=10.0, help="sub: stop this long after the last message")
+    p.add_argument("--start-timeout", type=float, default=30.0, help="sub: give up if nothing came in this long")
     p.add_argument("--out", default="received.json")
     p.add_argument("--latched", action="store_true", help="sub: transient local durability")
     p.add_argument("--kind", choices=("navsat", "clock"), default="navsat",
