@@ -15,8 +15,8 @@ sim_node:
     real_time_factor: 1.0
     # simulated time between ground-truth messages (s); allowed: float in [0.01, 10] s
     publish_period_s: 0.1
-    # simulated time between /clock messages (s); allowed: float in [0.001, 1] s
-    clock_period_s: 0.05
+    # simulated time between /clock messages (the time resolution of every use_sim_time timer in the graph) (s); allowed: float in [0.001, 1] s
+    clock_period_s: 0.1
     # start paused (toggle with the std_srvs/SetBool service /sim/pause); allowed: true or false
     paused: false
     # wall time the simulator may fall behind before it reports an overrun and drops the backlog (s); allowed: float in [0.01, 60] s

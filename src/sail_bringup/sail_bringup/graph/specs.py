@@ -88,6 +88,10 @@ def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = Tru
 
 
 def recorder_spec(bag_dir: Path, namespace: str = "") -> NodeSpec:
-    """The bag recorder, recording every topic (``-a``), finalised last at shutdown."""
+    """The bag recorder, recording every topic (``-a``) but ``/clock``, finalised last at shutdown.
+
+    ``/clock`` is the costliest topic and carries nothing the bag's own time lacks:
+    ``sailbot bag play --clock`` publishes it again from the bag's time.
+    """
     return NodeSpec(RECORDER, "sail_bringup.bag.recorder_node", {}, package="sail_bringup", executable=RECORDER,
-                    namespace=namespace, extra_args=["-o", str(bag_dir), "-a", "--overwrite"])
+                    namespace=namespace, extra_args=["-o", str(bag_dir), "-a", "-x", "^/clock$", "--overwrite"])

@@ -28,7 +28,8 @@ SPECS = [
     ParamSpec("dt_s", 0.05, "physics step (fixed-step RK4)", "s", 0.001, 0.5),
     ParamSpec("real_time_factor", 1.0, "simulated seconds per wall-clock second", "", 0.01, 10000.0),
     ParamSpec("publish_period_s", 0.1, "simulated time between ground-truth messages", "s", 0.01, 10.0),
-    ParamSpec("clock_period_s", 0.05, "simulated time between /clock messages", "s", 0.001, 1.0),
+    ParamSpec("clock_period_s", 0.1, "simulated time between /clock messages (the time resolution of every "
+                                     "use_sim_time timer in the graph)", "s", 0.001, 1.0),
     ParamSpec("paused", False, "start paused (toggle with the std_srvs/SetBool service /sim/pause)"),
     ParamSpec("max_catch_up_s", 0.5, "wall time the simulator may fall behind before it reports an overrun "
                                      "and drops the backlog", "s", 0.01, 60.0),
