@@ -173,8 +173,10 @@ class BagWriter:
         except OSError as exc:
             raise BagWriteError(f"cannot create {self.path / name}: {exc}") from exc
         self._files.append(FileStats(name))
-        for msgtype in dict.fromkeys(t.connection.msgtype for t in self._topics.values()):
-            self._file.add_msgtype(next(t.connection for t in self._topics.values() if t.connection.msgtype == msgtype))
+        # a new split repeats every schema and channel, so each file stands on its own
+        first_of_type = {t.connection.msgtype: t.connection for t in reversed(self._topics.values())}
+        for conn in first_of_type.values():
+            self._file.add_msgtype(conn)
         for t in self._topics.values():
             self._file.add_connection(t.connection, qos_to_yaml(t.qos))
 
