@@ -84,6 +84,7 @@ def test_corrupt_mcap_is_a_clear_error(tmp_path: Path) -> None:
         assert res.returncode == 2 and f"cannot read bag {tmp_path / 'bad'}" in res.stderr, res.stderr
 
 
+@pytest.mark.ros  # the empty-selection case starts rclpy before it finds nothing to play
 def test_bad_options_fail_before_anything_starts(tmp_path: Path, sim: Path) -> None:
     res = sailbot("play", sim, "--rate", "0")
     assert res.returncode == 2 and "--rate 0.0 is outside (0, 1000]" in res.stderr
