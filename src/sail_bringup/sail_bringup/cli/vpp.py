@@ -40,6 +40,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
     p.add_argument("--sheet-scan", type=int, default=10, metavar="K",
                    help="sheet candidates of the coarse scan before golden-section refinement (default 10)")
+    p.add_argument("--trim-keep", type=float, default=0.99, metavar="F",
+                   help="report the sheet eased out from the fastest while the speed stays >= F of the best, off "
+                        "the stall edge (default 0.99; 1 = the fastest trim)")
     p.add_argument("--no-plot", action="store_true", help="skip polar.png")
 
 
@@ -48,6 +51,8 @@ def _check(args: argparse.Namespace) -> None:
 
     if not 3 <= args.sheet_scan <= 60:
         raise VppInputError(f"--sheet-scan {args.sheet_scan} is out of range; allowed: 3-60")
+    if not 0.9 <= args.trim_keep <= 1.0:
+        raise VppInputError(f"--trim-keep {args.trim_keep} is out of range; allowed: 0.9-1.0")
 
 
 def _write_compare(path: Path, res: PolarResult, cmp: Comparison) -> None:
@@ -90,16 +95,17 @@ def run(args: argparse.Namespace) -> int:
     grid = VppGrid.from_specs(tws_kn=args.tws_kn, tws_mps=args.tws_mps, twa_deg=args.twa_deg)
     boat = load_boat(args.boat)
     out = Path(args.out)
+    keep = None if args.trim_keep >= 1.0 else args.trim_keep
     n_tws, n_twa = grid.shape
     print(f"{boat.name}: {n_tws} TWS x {n_twa} TWA, method {args.method}")
     eq = sim = None
     if args.method in ("equilibrium", "both"):
         with tqdm(desc="equilibrium", unit="batch", leave=False) as bar:
-            eq = equilibrium_polar(boat, grid, n_scan=args.sheet_scan, progress=bar.update)
+            eq = equilibrium_polar(boat, grid, n_scan=args.sheet_scan, progress=bar.update, keep_frac=keep)
         _report(eq)
     if args.method in ("simulation", "both"):
         with tqdm(desc="simulation", unit="step", unit_scale=True, leave=False) as bar:
-            sim = simulation_polar(boat, grid, n_scan=args.sheet_scan, progress=bar.update)
+            sim = simulation_polar(boat, grid, n_scan=args.sheet_scan, progress=bar.update, keep_frac=keep)
         _report(sim)
     main = eq if eq is not None else sim
     assert main is not None

@@ -8,7 +8,8 @@ The format is the one :class:`sail_pilot.polar.Polar` reads (DESIGN section 6):
 - ``polar.json``: ``format, boat, method, model_version, tws_mps, twa_deg,
   boat_speed_mps`` (null = not converged), ``sheet_rad, heel_rad, leeway_rad,
   rudder_rad`` (port tack, see :mod:`sail_sim.vpp.result`), ``converged``, and ``vmg``
-  (per TWS the best upwind and downwind angle and VMG). Extra keys the reader
+  (per TWS the best upwind and downwind angle and VMG; a TWS whose grid has no
+  converged angle on one side of the beam is left out). Extra keys the reader
   ignores: ``cell_status`` (converged / no_drive / failed), ``tack``, ``vpp``
   (grid, timing, solver figures, the cross-check when both methods ran).
 """
