@@ -5,8 +5,9 @@ their periods (paper 2 table 1), fed by ``/gps/fix``+``/gps/vel``,
 ``/wind/apparent`` and ``/imu/data``. It publishes the heading the pilot steers
 for on ``/pilot/desired_heading`` (ENU yaw, rad), the sailing mode on
 ``/pilot/mode``, and ``/pilot/status`` (a DiagnosticArray: active mark,
-distance to it, validation times, wind estimate, tack and jibe counts). The
-rudder and sheet are left to heading_controller_node and sail_controller_node.
+distance to it, validation times, wind estimate, tack and jibe counts, and the
+sheet that holding inside a mark asks for, ``hold_sheet_rad``). The rudder and
+sheet are left to heading_controller_node and sail_controller_node.
 
 Marks come from the ``waypoints_enu_m`` parameter (``[east, north, ...]`` in the
 ``map`` frame, with ``waypoint_radii_m``) or from the latched
@@ -84,6 +85,7 @@ class GuidanceNode(Node):
         self.validated: list[tuple[int, float]] = []
         self.tacks = self.jibes = 0
         self.last_mode = ""
+        self.hold_sheet_rad: float | None = None
 
         def pub(t: topics.Topic) -> Any:
             return self.create_publisher(t.msg_class(), t.relative, t.qos.to_rclpy())
@@ -118,6 +120,10 @@ class GuidanceNode(Node):
             elif isinstance(ev, ManeuverStarted):
                 self.tacks += ev.maneuver == "tack"
                 self.jibes += ev.maneuver == "jibe"
+        hold_sheet = self.pilot.sheet_rad if self.pilot.sheet_source == "holding" else None
+        if hold_sheet != self.hold_sheet_rad:
+            self.hold_sheet_rad = hold_sheet
+            self._publish_status()  # sail_controller_node trims to it while holding: tell it now
         steer = self.pilot.steer_yaw_enu_rad
         if steer is not None:
             self.pub_heading.publish(float_msg(steer))
@@ -143,6 +149,7 @@ class GuidanceNode(Node):
             "tws_mps": st.tws_mps, "twa_rad": st.twa_rad, "tacks": self.tacks, "jibes": self.jibes,
             "sheet_source": st.sheet_source,
             "watchdog_overruns": sum(t.overruns for t in self.pilot.scheduler.tasks),
+            "hold_sheet_rad": "none" if self.hold_sheet_rad is None else self.hold_sheet_rad,
         }
         for i, ts in self.validated:
             kv[f"wp{i + 1}_validated_s"] = ts

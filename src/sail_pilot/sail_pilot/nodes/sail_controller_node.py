@@ -5,7 +5,9 @@ the true wind estimated from ``/wind/apparent``, the heading and ``/gps/vel``
 (:class:`sail_pilot.wind_estimator.WindEstimator`). Sheet task (every
 ``periods.rudder_s``, as in the composed pilot): the sheet from the polar's best
 trim for (TWS, TWA), or the fallback law on the apparent wind angle, eased right
-out while ``/pilot/mode`` is ``holding`` or ``done``; publishes ``/cmd/sail``.
+out once ``/pilot/mode`` is ``done``; while it is ``holding``, the sheet guidance_node's
+holding asks for (``hold_sheet_rad`` in ``/pilot/status``), else the normal trim;
+publishes ``/cmd/sail``.
 """
 
 from __future__ import annotations
@@ -27,7 +29,6 @@ from sail_pilot.scheduler import TaskScheduler
 from sail_pilot.validation import from_mapping
 from sail_pilot.wind_estimator import WindEstimate, WindEstimator
 
-EASED_MODES = ("holding", "done")
 SPECS = (specs_from_validated(SailControllerConfig, "sail.") + specs_from_validated(WindEstimatorConfig, "wind.")
          + [s for s in specs_from_validated(TaskPeriods, "periods.")
             if s.name in ("periods.compass_s", "periods.wind_s", "periods.rudder_s")]
@@ -53,7 +54,9 @@ class SailControllerNode(Node):
         self.mode = "init"
         self.desired_yaw_enu_rad: float | None = None
         self.sheet_rad = self.cfg.max_sheet_rad
-        for t, cb in ((topics.PILOT_MODE, self._on_mode), (topics.PILOT_DESIRED_HEADING, self._on_desired)):
+        self.hold_sheet_rad: float | None = None
+        for t, cb in ((topics.PILOT_MODE, self._on_mode), (topics.PILOT_DESIRED_HEADING, self._on_desired),
+                      (topics.PILOT_STATUS, self._on_status)):
             self.create_subscription(t.msg_class(), t.relative, cb, t.qos.to_rclpy())
         self.pub = self.create_publisher(topics.CMD_SAIL.msg_class(), topics.CMD_SAIL.relative,
                                          topics.CMD_SAIL.qos.to_rclpy())
@@ -65,6 +68,12 @@ class SailControllerNode(Node):
 
     def _on_mode(self, msg: Any) -> None:
         self.mode = str(msg.data)
+
+    def _on_status(self, msg: Any) -> None:
+        for st in msg.status:
+            if st.name == "guidance":
+                value = {kv.key: kv.value for kv in st.values}.get("hold_sheet_rad", "none")
+                self.hold_sheet_rad = None if value == "none" else float(value)
 
     def _on_desired(self, msg: Any) -> None:
         if math.isfinite(msg.data):
@@ -84,8 +93,10 @@ class SailControllerNode(Node):
 
     def _sheet(self, t_s: float) -> None:
         w, yaw = self.estimate, self.yaw_enu_rad
-        if self.mode in EASED_MODES:
+        if self.mode == "done":
             self.sheet_rad = self.cfg.done_sheet_rad
+        elif self.mode == "holding" and self.hold_sheet_rad is not None:
+            self.sheet_rad = self.hold_sheet_rad
         elif w is not None and yaw is not None:
             desired_twa = w.twa_rad(self.desired_yaw_enu_rad) if self.desired_yaw_enu_rad is not None else None
             self.sheet_rad = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad, desired_twa).sheet_rad
