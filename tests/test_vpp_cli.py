@@ -83,3 +83,25 @@ def test_bad_input_gets_a_clear_error_and_exit_2(tmp_path: Path, args: list[str]
     assert re.search(match, res.stderr), res.stderr
     assert res.stderr.startswith("sailbot vpp: error: ")
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("boat", ["first_class_8", "robot_1m8", "microtransat_2m4"])
+def test_committed_polars_load_and_pass_the_sanity_limits(boat: str) -> None:
+    """config/polars/<boat>: every cell converged, VMG angles within BOATS.md's limits, under 1.3x hull speed."""
+    from sail_bringup.engine.world import find_polar
+    from sail_sim.boat import load_boat
+
+    path = find_polar(boat)
+    assert path is not None and path.name == boat
+    polar = Polar.load(path)
+    doc = json.loads((path / "polar.json").read_text())
+    assert polar.boat == boat and polar.method == "equilibrium" and polar.has_sheet
+    assert polar.speed_mps.shape == (7, 31) and np.all(np.isfinite(polar.speed_mps))
+    assert all(all(row) for row in doc["converged"])
+    hs = load_boat(boat).hull_speed_mps
+    kn12 = polar.tws_mps <= 12 * 1852 / 3600 + 1e-9
+    assert np.max(polar.speed_mps[kn12]) < 1.3 * hs
+    for r in polar.vmg:
+        assert np.radians(33.0) < r.upwind_twa_rad < np.radians(60.0)
+        assert r.downwind_twa_rad > np.radians(120.0) and r.downwind_vmg_mps > r.upwind_vmg_mps
+    assert doc["model_version"].startswith("sail_sim ") and " boat " in doc["model_version"]
