@@ -85,6 +85,26 @@ guidance_node:
     hold.creep_twa_rad: 0.8726646259971648
     # creeping faster than this, the sail is depowered (m/s); allowed: float in [0, 10] m/s
     hold.creep_speed_mps: 0.8
+    # detect a boat that cannot turn to its heading near the wind and recover; allowed: true or false
+    irons.enabled: true
+    # only a boat closer to the wind than this can be in irons (rad); allowed: float in [0, 3.14159] rad
+    irons.max_twa_rad: 1.5707963267948966
+    # a heading error below this is no trouble (rad); allowed: float in [0.0174533, 1.5708] rad
+    irons.error_tol_rad: 0.13962634015954636
+    # the heading error must shrink by this much every stuck_time_s (rad); allowed: float in [0.00872665, 1.5708] rad
+    irons.progress_rad: 0.08726646259971647
+    # no progress for this long, closer to the wind than wanted: in irons (s); allowed: float in [1, 3600] s
+    irons.stuck_time_s: 30.0
+    # recovery first falls off towards this wind angle with the sheet eased (rad); allowed: float in [0.523599, 3.14159] rad
+    irons.fall_off_twa_rad: 1.5707963267948966
+    # the fall-off is over this close to fall_off_twa (rad); allowed: float in [0, 1.5708] rad
+    irons.fall_off_tol_rad: 0.3490658503988659
+    # the fall-off gives up after this (s); allowed: float in [1, 3600] s
+    irons.fall_off_max_s: 90.0
+    # then it sails at this wind angle, normally trimmed, to build speed (rad); allowed: float in [0.523599, 3.14159] rad
+    irons.build_twa_rad: 1.1344640137963142
+    # how long it builds speed before guidance steers again (s); allowed: float in [0, 3600] s
+    irons.build_time_s: 20.0
     # select a new course as soon as a mark is validated (False: wait for the next course task, as the SeaLeon); allowed: true or false
     replan_on_waypoint: true
     # a tack/jibe is over once the heading is this close to the new one (rad); allowed: float in [0.0174533, 1.5708] rad

@@ -137,6 +137,30 @@ class HoldConfig(Validated):
 
 
 @dataclass(frozen=True)
+class IronsConfig(Validated):
+    """Getting out of irons, for every strategy (see :mod:`sail_pilot.irons`)."""
+
+    enabled: bool = flag(True, doc="detect a boat that cannot turn to its heading near the wind and recover")
+    max_twa_rad: float = param(math.radians(90.0), lo=0.0, hi=math.pi, unit="rad",
+                               doc="only a boat closer to the wind than this can be in irons")
+    error_tol_rad: float = param(math.radians(8.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",
+                                 doc="a heading error below this is no trouble")
+    progress_rad: float = param(math.radians(5.0), lo=math.radians(0.5), hi=math.pi / 2, unit="rad",
+                                doc="the heading error must shrink by this much every stuck_time_s")
+    stuck_time_s: float = param(30.0, lo=1.0, hi=3600.0, unit="s",
+                                doc="no progress for this long, closer to the wind than wanted: in irons")
+    fall_off_twa_rad: float = param(math.radians(90.0), lo=math.radians(30.0), hi=math.pi, unit="rad",
+                                    doc="recovery first falls off towards this wind angle with the sheet eased")
+    fall_off_tol_rad: float = param(math.radians(20.0), lo=0.0, hi=math.pi / 2, unit="rad",
+                                    doc="the fall-off is over this close to fall_off_twa")
+    fall_off_max_s: float = param(90.0, lo=1.0, hi=3600.0, unit="s", doc="the fall-off gives up after this")
+    build_twa_rad: float = param(math.radians(65.0), lo=math.radians(30.0), hi=math.pi, unit="rad",
+                                 doc="then it sails at this wind angle, normally trimmed, to build speed")
+    build_time_s: float = param(20.0, lo=0.0, hi=3600.0, unit="s",
+                                doc="how long it builds speed before guidance steers again")
+
+
+@dataclass(frozen=True)
 class PilotConfig(Validated):
     """Everything the composed :class:`~sail_pilot.pilot.Pilot` needs."""
 
@@ -150,6 +174,7 @@ class PilotConfig(Validated):
                                              metadata={"nested": HeadingControllerConfig})
     periods: TaskPeriods = field(default_factory=TaskPeriods, metadata={"nested": TaskPeriods})
     hold: HoldConfig = field(default_factory=HoldConfig, metadata={"nested": HoldConfig})
+    irons: IronsConfig = field(default_factory=IronsConfig, metadata={"nested": IronsConfig})
     replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
                                               "(False: wait for the next course task, as the SeaLeon)")
     maneuver_done_tol_rad: float = param(math.radians(15.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",

@@ -43,6 +43,7 @@ from sail_pilot.events import ManeuverStarted, MissionComplete, ModeChanged, Pil
 from sail_pilot.guidance import Decision, GuidanceStrategy, Situation, get_strategy
 from sail_pilot.heading_controller import HeadingController
 from sail_pilot.holding import HoldCommand, MarkHolder
+from sail_pilot.irons import IronsCommand, IronsRecovery
 from sail_pilot.polar import Polar
 from sail_pilot.sail_controller import SailController
 from sail_pilot.scheduler import TaskRun, TaskScheduler
@@ -115,6 +116,7 @@ class Pilot:
         self.sail = SailController(config.sail, polar)
         self.heading = HeadingController(config.heading)
         self.holder = MarkHolder(config.hold, config.sail.done_sheet_rad, config.sail.min_sheet_rad)
+        self.irons = IronsRecovery(config.irons, config.sail.max_sheet_rad)
         self.scheduler = TaskScheduler(start_s)
         periods = config.periods.as_dict()
         for name in TASK_ORDER:
@@ -265,14 +267,16 @@ class Pilot:
         desired = self.desired_yaw_enu_rad if self.decision is not None else yaw
         if hold is not None:
             desired = hold.desired_yaw_enu_rad
-        self.steer_yaw_enu_rad = desired
-        if yaw is not None and desired is not None:
+        irons = self._irons(now_s, hold, desired)
+        steer = irons.desired_yaw_enu_rad if irons is not None else desired
+        self.steer_yaw_enu_rad = steer
+        if yaw is not None and steer is not None and desired is not None:
             # signed speed along the heading (negative: going astern), from the GPS velocity
             speed = self.fix.sog_mps * math.cos(self.fix.cog_enu_rad - yaw) if self.fix is not None else None
-            self.rudder_rad = self.heading.update(now_s, yaw, desired, speed, self.yaw_rate_radps)
+            self.rudder_rad = self.heading.update(now_s, yaw, steer, speed, self.yaw_rate_radps)
             if self.maneuvering and abs(wrap_pi(desired - yaw)) < self.config.maneuver_done_tol_rad:
                 self.maneuvering = None
-                if hold is None:
+                if hold is None and irons is None:
                     self._set_mode(now_s, self.strategy_mode, "maneuver done")
         self.actuators.set_rudder(self.rudder_rad)
         w = self.wind_estimate
@@ -280,11 +284,34 @@ class Pilot:
             self.sheet_rad, self.sheet_source = self.config.sail.done_sheet_rad, "done"
         elif hold is not None and hold.sheet_rad is not None:
             self.sheet_rad, self.sheet_source = hold.sheet_rad, "holding"
+        elif irons is not None and irons.sheet_rad is not None:
+            self.sheet_rad, self.sheet_source = irons.sheet_rad, "irons"
         elif w is not None and yaw is not None:
             desired_twa = w.twa_rad(desired) if desired is not None else None
-            cmd = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad, desired_twa)
+            # no bear-away easing through a tack (the sail's drive carries the boat round and fills it on the
+            # new tack) nor while recovering from irons (the recovery eases the sheet itself)
+            assist = self.maneuvering != "tack" and irons is None
+            cmd = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad, desired_twa, assist=assist)
             self.sheet_rad, self.sheet_source = cmd.sheet_rad, cmd.source
         self.actuators.set_sheet(self.sheet_rad)
+
+    def _irons(self, now_s: float, hold: HoldCommand | None, desired: float | None) -> IronsCommand | None:
+        """The in-irons recovery command (see :mod:`sail_pilot.irons`), switching the mode in and out of
+        ``recovery``; None while holding, done, or before a heading and a wind estimate exist."""
+        was = self.irons.active
+        w, yaw = self.wind_estimate, self.yaw_enu_rad
+        if self.done or hold is not None or w is None or yaw is None or desired is None:
+            self.irons.reset()
+            return None
+        cmd = self.irons.update(now_s, yaw, desired, w.from_enu_rad)
+        if cmd is not None and not was:
+            self._set_mode(now_s, "recovery", cmd.reason)
+        elif cmd is None and was and self.mode == "recovery":
+            mode = self.strategy_mode
+            if self.maneuvering and mode not in ("tacking", "jibing", "recovery"):
+                mode = "tacking" if self.maneuvering == "tack" else "jibing"
+            self._set_mode(now_s, mode, "out of irons")
+        return cmd
 
     def _hold(self, now_s: float) -> HoldCommand | None:
         """The holding command (see :mod:`sail_pilot.holding`), switching the mode in and out of ``holding``."""
@@ -318,7 +345,7 @@ class Pilot:
             from_yaw = prev.desired_yaw_enu_rad if prev is not None else (self.yaw_enu_rad or 0.0)
             self._events.append(ManeuverStarted(now_s, d.maneuver, from_yaw, d.desired_yaw_enu_rad))
             self.maneuvering = d.maneuver
-        if self.mode == "holding":
+        if self.mode == "holding" or self.irons.active:
             return
         if self.maneuvering and d.mode not in ("tacking", "jibing", "recovery"):
             mode = "tacking" if self.maneuvering == "tack" else "jibing"

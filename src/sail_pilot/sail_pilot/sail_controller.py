@@ -15,7 +15,10 @@ to the wind and must bear away by
 more than ``bear_away_ease_rad`` (``|desired twa| - |twa|``), the sheet is
 eased right out (source ``"bear away"``). A sail sheeted in near head to wind
 gives weather helm that the rudder cannot beat at low speed; easing it is how
-a sailor gets out of irons or bears away hard.
+a sailor gets out of irons or bears away hard. It is off through a tack: the
+sail's drive is what carries the boat round and fills the sail on the new tack
+(on the First Class 8 model, easing through the tack makes it 12 s slower and
+drops the speed to 0.4 m/s instead of 1.0 m/s).
 """
 
 from __future__ import annotations
@@ -52,11 +55,12 @@ class SailController:
         return self._clip(c.fallback_gain * (abs(awa_rad) - c.fallback_awa_offset_rad))
 
     def command(self, tws_mps: float | None, twa_rad: float | None, awa_rad: float,
-                desired_twa_rad: float | None = None) -> SheetCommand:
+                desired_twa_rad: float | None = None, *, assist: bool = True) -> SheetCommand:
         """The sheet for the wind now: TWS m/s and TWA rad (true, may be None) and AWA rad (apparent);
-        ``desired_twa_rad`` is the wind angle of the desired heading (for the bear-away assist)."""
+        ``desired_twa_rad`` is the wind angle of the desired heading (for the bear-away assist);
+        ``assist=False`` turns the assist off (the pilot does so through a tack)."""
         c = self.config
-        if c.bear_away_ease_rad is not None and desired_twa_rad is not None and twa_rad is not None \
+        if assist and c.bear_away_ease_rad is not None and desired_twa_rad is not None and twa_rad is not None \
                 and abs(twa_rad) < c.bear_away_max_twa_rad \
                 and abs(desired_twa_rad) - abs(twa_rad) > c.bear_away_ease_rad:
             return SheetCommand(c.max_sheet_rad, "bear away")

@@ -150,3 +150,6 @@ def test_bear_away_assist_eases_the_sheet_only_close_to_the_wind() -> None:
     assert sc.command(5.0, math.radians(25), math.radians(20), math.radians(40)).source == "fallback"
     off = SailController(SailControllerConfig(bear_away_ease_rad=None))
     assert off.command(5.0, math.radians(25), math.radians(20), math.radians(150)).source == "fallback"
+    # through a tack the pilot turns the assist off: the sail keeps drawing (half the apparent wind angle)
+    c = sc.command(5.0, math.radians(25), math.radians(20), math.radians(-150), assist=False)
+    assert (c.source, c.sheet_rad) == ("fallback", pytest.approx(math.radians(10)))
