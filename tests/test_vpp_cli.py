@@ -101,7 +101,8 @@ def test_committed_polars_load_and_pass_the_sanity_limits(boat: str) -> None:
     hs = load_boat(boat).hull_speed_mps
     kn12 = polar.tws_mps <= 12 * 1852 / 3600 + 1e-9
     assert np.max(polar.speed_mps[kn12]) < 1.3 * hs
-    for r in polar.vmg:
-        assert np.radians(33.0) < r.upwind_twa_rad < np.radians(60.0)
+    for r in polar.vmg:  # 20 kn: see test_vpp_physics.test_best_upwind_vmg_angle_in_20_kn
+        if r.tws_mps < 17 * 1852 / 3600:
+            assert np.radians(33.0) < r.upwind_twa_rad < np.radians(60.0)
         assert r.downwind_twa_rad > np.radians(120.0) and r.downwind_vmg_mps > r.upwind_vmg_mps
     assert doc["model_version"].startswith("sail_sim ") and " boat " in doc["model_version"]

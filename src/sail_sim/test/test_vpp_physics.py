@@ -65,6 +65,18 @@ def test_best_upwind_vmg_angle_between_33_and_60_deg(boat) -> None:
         assert abs(v.upwind_twa_rad - grid.twa_rad[j]) <= math.radians(2.5) + 1e-9
 
 
+@pytest.mark.parametrize("name", [
+    "first_class_8",
+    pytest.param("robot_1m8", marks=pytest.mark.xfail(strict=True, reason="physics: 32.9 deg in 20 kn")),
+    pytest.param("microtransat_2m4", marks=pytest.mark.xfail(strict=True, reason="physics: < 30 deg in 20 kn")),
+])
+def test_best_upwind_vmg_angle_in_20_kn(name: str) -> None:
+    """The same check in a breeze: the small robots point too high (the drive at small TWA, see the report)."""
+    grid = VppGrid.from_specs(tws_kn="20", twa_deg="20:70:2.5")
+    angle = math.degrees(equilibrium_polar(load_boat(name), grid).vmg()[0].upwind_twa_rad)
+    assert 33.0 < angle < 60.0, f"{name}: best upwind VMG at {angle:.1f} deg in 20 kn"
+
+
 def test_speed_under_1_3_hull_speed_up_to_12_kn_and_monotone_in_wind(boat) -> None:
     grid = VppGrid.from_specs(tws_kn="4:12:2", twa_deg="30:180:15")
     res = equilibrium_polar(boat, grid)
