@@ -49,5 +49,5 @@ sail:
   cd0:                {value: 0.05,  unit: "1", source: "est. sail profile drag plus mast, rigging and topsides windage"}
   stall:              {value: 20,    unit: deg, source: "est. soft sail, peak C_L about 1.3"}
   sheet_max:          {value: 85,    unit: deg, source: "est. boom against the shrouds"}
-  sheet_min:          {value: 10,    unit: deg, source: "est. genoa sheeting angle (lead on the side deck): the rig cannot come closer to the centreline"}
+  sheet_min:          {value: 15,    unit: deg, source: "est. genoa sheeting angle with the lead on the side deck, plus the sag of a cloth sail: no drive inside ~25 deg of the true wind (BOATS.md sanity limit), at ~4 % of upwind VMG"}
   luff:               {value: 5,     unit: deg, source: "est. cloth: the luff flutters and the sail lifts fully only past about 10 deg of attack"}

@@ -50,5 +50,5 @@ sail:
   cd0:                {value: 0.05,  unit: "1", source: "est. sail profile drag plus mast windage"}
   stall:              {value: 20,    unit: deg, source: "est. soft sail"}
   sheet_max:          {value: 90,    unit: deg, source: "est. free-swinging boom"}
-  sheet_min:          {value: 5,     unit: deg, source: "est. boom on a short traveller: the closest the rig comes to the centreline"}
+  sheet_min:          {value: 15,    unit: deg, source: "est. boom on a short traveller plus the twist of a small cloth sail: no drive inside ~25 deg of the true wind, best VMG at 37-38 deg in 20 kn (BOATS.md: 45-55 deg typical)"}
   luff:               {value: 5,     unit: deg, source: "est. cloth: the luff flutters and the sail lifts fully only past about 10 deg of attack"}

@@ -198,4 +198,6 @@ def test_pinching_inside_30_deg_kills_the_drive() -> None:
     assert pinched < 0.3 * close_hauled
     assert pinched < 0.25 * boat.hull_speed_mps
     assert 0.5 * boat.hull_speed_mps < close_hauled
-    assert track_deg[i] < 32.0 and track_deg[j] < 50.0  # the tracks really are that close to the wind
+    # the tracks really are that close to the wind (a pinched boat with no way on at all has no track to speak of)
+    assert track_deg[j] < 50.0
+    assert track_deg[i] < 32.0 or pinched < 0.03 * boat.hull_speed_mps  # under 0.1 m/s: drifting, no way on

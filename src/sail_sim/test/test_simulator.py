@@ -158,8 +158,8 @@ def test_body_forces_and_derivatives_match_the_simulator() -> None:
 def test_sheet_model_boom_weathervanes_up_to_the_limit() -> None:
     mp = Simulator(load_boat("first_class_8")).params
     tw = true_wind_body(5.0, -math.pi / 2)  # from starboard: boom goes to port (+)
-    bf = body_forces(mp, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, np.radians([10.0, 45.0, 85.0]), tw)
-    np.testing.assert_allclose(bf.parts["sail_rad"], np.radians([10.0, 45.0, 85.0]), atol=1e-12)
+    bf = body_forces(mp, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, np.radians([20.0, 45.0, 85.0]), tw)
+    np.testing.assert_allclose(bf.parts["sail_rad"], np.radians([20.0, 45.0, 85.0]), atol=1e-12)
     assert np.all(bf.parts["sail_X"][:2] > 0.0)  # drive when sheeted in on a beam reach at rest
     # running: wind from astern with the sheet eased the boom stays at the limit, no lift, pure drag forward
     bf = body_forces(mp, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, math.radians(85.0), true_wind_body(5.0, math.pi - 1e-3))
@@ -221,7 +221,7 @@ def test_station_wind_and_current_drive_a_batch(tmp_path) -> None:
 def test_sheeting_angle_is_the_closest_the_rig_comes() -> None:
     mp = Simulator(load_boat("first_class_8")).params
     smin = mp.boat.sail.sheet_min_rad
-    assert smin == pytest.approx(math.radians(10.0))
+    assert smin == pytest.approx(math.radians(15.0))  # config/boats/first_class_8.yaml: sail.sheet_min
     beam = true_wind_body(5.0, -math.pi / 2)  # from starboard
     bf = body_forces(mp, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, np.array([0.0, smin, 0.5]), beam)
     np.testing.assert_allclose(bf.parts["sail_rad"], [smin, smin, 0.5], atol=1e-12)

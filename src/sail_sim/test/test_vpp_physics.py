@@ -42,8 +42,6 @@ def test_both_methods_agree_within_5_percent(boat, capsys: pytest.CaptureFixture
     np.testing.assert_array_equal(eq.status, sim.status)
 
 
-@pytest.mark.xfail(strict=True, reason="physics: the presets still make 0.5-0.7 m/s at TWA 20 deg in 12 kn "
-                   "(cloth luff band 5 deg, sheeting angle 5-10 deg); for the physics owner (VPP report)")
 def test_no_drive_below_25_deg_twa(boat) -> None:
     grid = VppGrid.from_specs(tws_kn="4,8,12", twa_deg="0,10,20")
     res = equilibrium_polar(boat, grid)
@@ -65,13 +63,9 @@ def test_best_upwind_vmg_angle_between_33_and_60_deg(boat) -> None:
         assert abs(v.upwind_twa_rad - grid.twa_rad[j]) <= math.radians(2.5) + 1e-9
 
 
-@pytest.mark.parametrize("name", [
-    "first_class_8",
-    pytest.param("robot_1m8", marks=pytest.mark.xfail(strict=True, reason="physics: 32.9 deg in 20 kn")),
-    pytest.param("microtransat_2m4", marks=pytest.mark.xfail(strict=True, reason="physics: 31.9 deg in 20 kn")),
-])
+@pytest.mark.parametrize("name", ["first_class_8", "robot_1m8", "microtransat_2m4"])
 def test_best_upwind_vmg_angle_in_20_kn(name: str) -> None:
-    """The same check in a breeze: the small robots point too high (the drive at small TWA, see the report)."""
+    """The same check in a breeze (the rig's sheeting angle keeps the small robots from pointing too high)."""
     grid = VppGrid.from_specs(tws_kn="20", twa_deg="20:70:2.5")
     angle = math.degrees(equilibrium_polar(load_boat(name), grid).vmg()[0].upwind_twa_rad)
     assert 33.0 < angle < 60.0, f"{name}: best upwind VMG at {angle:.1f} deg in 20 kn"
