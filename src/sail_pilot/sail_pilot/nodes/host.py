@@ -47,13 +47,17 @@ def load_polar(ref: str) -> Polar | None:
 
 
 class SensorInbox:
-    """The latest reading of each sensor, filled by subscriptions: a :class:`sail_pilot.pilot.SensorPort`."""
+    """The latest reading of each sensor, filled by subscriptions: a :class:`sail_pilot.pilot.SensorPort`.
+
+    A GPS reading pairs ``/gps/fix`` with the ``/gps/vel`` of the same stamp, whichever arrives first.
+    """
 
     def __init__(self) -> None:
         self.gps: GpsReading | None = None
         self.wind: WindReading | None = None
         self.compass: ImuReading | None = None
         self._vel: Any = None
+        self._fix: Any = None
 
     def read_gps(self) -> GpsReading | None:
         return self.gps
@@ -78,8 +82,11 @@ class SensorInbox:
 
     def _on_vel(self, msg: Any) -> None:
         self._vel = msg
+        if self._fix is not None and msg.header.stamp == self._fix.header.stamp:
+            self.gps = msgconv.gps_reading_from_msgs(self._fix, msg)  # the velocity of that very fix
 
     def _on_fix(self, msg: Any) -> None:
+        self._fix = msg
         vel = self._vel
         if vel is not None and abs(msgconv.stamp_to_s(vel.header.stamp) - msgconv.stamp_to_s(msg.header.stamp)) > 5:
             vel = None  # a stale velocity is worse than none

@@ -36,8 +36,9 @@ class SensorKind:
 
 
 KINDS: dict[str, SensorKind] = {
-    "gps": SensorKind("gps", (topics.GPS_FIX, topics.GPS_VEL), "gps",
-                      lambda r, f: [msgconv.gps_fix_msg(r, f), msgconv.gps_vel_msg(r, f)], lambda s: s.gps),
+    # velocity first, then the fix: a subscriber that pairs them on the fix sees this fix's velocity
+    "gps": SensorKind("gps", (topics.GPS_VEL, topics.GPS_FIX), "gps",
+                      lambda r, f: [msgconv.gps_vel_msg(r, f), msgconv.gps_fix_msg(r, f)], lambda s: s.gps),
     "wind_vane": SensorKind("wind_vane", (topics.WIND_APPARENT,), topics.FRAME_BASE_LINK,
                             lambda r, f: [msgconv.wind_msg(r, f)], lambda s: s.wind_vane),
     "imu": SensorKind("imu", (topics.IMU_DATA,), topics.FRAME_BASE_LINK,
