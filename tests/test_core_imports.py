@@ -82,6 +82,8 @@ CORE_MODULES = [
     "sail_pilot.guidance.sealeon",
     "sail_pilot.guidance.layline",
     "sail_pilot.holding",
+    "sail_pilot.irons",
+    "sail_pilot.maneuver",
     "sail_pilot.pilot",
     # sail_bringup.bag: bag format logic, reader, recover, info, plots (only the two nodes import rclpy)
     "sail_bringup.bag.errors",

@@ -105,6 +105,16 @@ guidance_node:
     irons.build_twa_rad: 1.1344640137963142
     # how long it builds speed before guidance steers again (s); allowed: float in [0, 3600] s
     irons.build_time_s: 20.0
+    # finish a tack or jibe before steering a decision back to the side it left; allowed: true or false
+    maneuver.complete: true
+    # start a tack only at this fraction of the recent cruising speed over ground; None: whatever the speed; allowed: float in [0, 1] or .nan (not set)
+    maneuver.way_on_fraction: 0.8
+    # time constant of the low-pass on the GPS speed over ground (s); allowed: float in [0.1, 3600] s
+    maneuver.speed_smoothing_s: 10.0
+    # decay time of the cruising speed (a peak of the SOG while sailing steadily) (s); allowed: float in [1, 86400] s
+    maneuver.speed_ref_tau_s: 300.0
+    # a tack waits for way on at most this long (s); allowed: float in [0, 3600] s
+    maneuver.max_wait_s: 90.0
     # select a new course as soon as a mark is validated (False: wait for the next course task, as the SeaLeon); allowed: true or false
     replan_on_waypoint: true
     # a tack/jibe is over once the heading is this close to the new one (rad); allowed: float in [0.0174533, 1.5708] rad

@@ -161,6 +161,22 @@ class IronsConfig(Validated):
 
 
 @dataclass(frozen=True)
+class ManeuverConfig(Validated):
+    """When the boat may be asked to turn through the wind (see :mod:`sail_pilot.maneuver`)."""
+
+    complete: bool = flag(True, doc="finish a tack or jibe before steering a decision back to the side it left")
+    way_on_fraction: float | None = param(0.8, lo=0.0, hi=1.0, optional=True, unit="",
+                                          doc="start a tack only at this fraction of the recent cruising speed "
+                                              "over ground; None: whatever the speed")
+    speed_smoothing_s: float = param(10.0, lo=0.1, hi=3600.0, unit="s",
+                                     doc="time constant of the low-pass on the GPS speed over ground")
+    speed_ref_tau_s: float = param(300.0, lo=1.0, hi=86400.0, unit="s",
+                                   doc="decay time of the cruising speed (a peak of the SOG while sailing steadily)")
+    max_wait_s: float = param(90.0, lo=0.0, hi=3600.0, unit="s",
+                              doc="a tack waits for way on at most this long")
+
+
+@dataclass(frozen=True)
 class PilotConfig(Validated):
     """Everything the composed :class:`~sail_pilot.pilot.Pilot` needs."""
 
@@ -175,6 +191,7 @@ class PilotConfig(Validated):
     periods: TaskPeriods = field(default_factory=TaskPeriods, metadata={"nested": TaskPeriods})
     hold: HoldConfig = field(default_factory=HoldConfig, metadata={"nested": HoldConfig})
     irons: IronsConfig = field(default_factory=IronsConfig, metadata={"nested": IronsConfig})
+    maneuver: ManeuverConfig = field(default_factory=ManeuverConfig, metadata={"nested": ManeuverConfig})
     replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
                                               "(False: wait for the next course task, as the SeaLeon)")
     maneuver_done_tol_rad: float = param(math.radians(15.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",

@@ -44,6 +44,7 @@ from sail_pilot.guidance import Decision, GuidanceStrategy, Situation, get_strat
 from sail_pilot.heading_controller import HeadingController
 from sail_pilot.holding import HoldCommand, MarkHolder
 from sail_pilot.irons import IronsCommand, IronsRecovery
+from sail_pilot.maneuver import ManeuverGuard
 from sail_pilot.polar import Polar
 from sail_pilot.sail_controller import SailController
 from sail_pilot.scheduler import TaskRun, TaskScheduler
@@ -117,6 +118,7 @@ class Pilot:
         self.heading = HeadingController(config.heading)
         self.holder = MarkHolder(config.hold, config.sail.done_sheet_rad, config.sail.min_sheet_rad)
         self.irons = IronsRecovery(config.irons, config.sail.max_sheet_rad)
+        self.guard = ManeuverGuard(config.maneuver)
         self.scheduler = TaskScheduler(start_s)
         periods = config.periods.as_dict()
         for name in TASK_ORDER:
@@ -172,6 +174,7 @@ class Pilot:
         """A new mark list at run time: the strategy starts afresh and the course is selected at once."""
         self.waypoints.set_marks(marks, start_index)
         self.strategy.reset()
+        self.guard.reset()
         if self.waypoints.done:
             self._set_mode(now_s, "done", "empty mark list")
         else:
@@ -236,6 +239,7 @@ class Pilot:
             return
         self._events.append(ev)
         self.holder.reset()
+        self.guard.reset()  # a new leg from a standstill in the mark: no tack waits for the old leg's speed
         if self.waypoints.done:
             self._events.append(MissionComplete(now_s, len(self.waypoints.marks)))
             self._set_mode(now_s, "done", "last mark validated")
@@ -278,6 +282,7 @@ class Pilot:
                 self.maneuvering = None
                 if hold is None and irons is None:
                     self._set_mode(now_s, self.strategy_mode, "maneuver done")
+        self._release(now_s, hold is None and irons is None)
         self.actuators.set_rudder(self.rudder_rad)
         w = self.wind_estimate
         if self.done:
@@ -294,6 +299,15 @@ class Pilot:
             cmd = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad, desired_twa, assist=assist)
             self.sheet_rad, self.sheet_source = cmd.sheet_rad, cmd.source
         self.actuators.set_sheet(self.sheet_rad)
+
+    def _release(self, now_s: float, steady: bool) -> None:
+        """Feed the maneuver guard the speed; steer a held-back decision once it may be."""
+        if self.fix is not None:
+            self.guard.observe(now_s, self.fix.sog_mps, steady and not self.maneuvering)
+        w = self.wind_estimate
+        d = self.guard.release(now_s, self.decision, None if w is None else w.from_enu_rad, self.maneuvering)
+        if d is not None:
+            self._apply_admitted(now_s, d)
 
     def _irons(self, now_s: float, hold: HoldCommand | None, desired: float | None) -> IronsCommand | None:
         """The in-irons recovery command (see :mod:`sail_pilot.irons`), switching the mode in and out of
@@ -338,6 +352,15 @@ class Pilot:
             self._apply(now_s, self.strategy.decide(sit))
 
     def _apply(self, now_s: float, d: Decision) -> None:
+        """Take a guidance decision, unless the maneuver guard holds it back (:mod:`sail_pilot.maneuver`)."""
+        w = self.wind_estimate
+        admitted = self.guard.admit(now_s, self.decision, d, None if w is None else w.from_enu_rad,
+                                    self.maneuvering)
+        if admitted is None:
+            return
+        self._apply_admitted(now_s, admitted)
+
+    def _apply_admitted(self, now_s: float, d: Decision) -> None:
         prev = self.decision
         self.decision = d
         self.strategy_mode = d.mode
