@@ -5,9 +5,10 @@ their periods (paper 2 table 1), fed by ``/gps/fix``+``/gps/vel``,
 ``/wind/apparent`` and ``/imu/data``. It publishes the heading the pilot steers
 for on ``/pilot/desired_heading`` (ENU yaw, rad), the sailing mode on
 ``/pilot/mode``, and ``/pilot/status`` (a DiagnosticArray: active mark,
-distance to it, validation times, wind estimate, tack and jibe counts, and the
-sheet that holding inside a mark asks for, ``hold_sheet_rad``). The rudder and
-sheet are left to heading_controller_node and sail_controller_node.
+distance to it, validation times, wind estimate, tack and jibe counts, and
+``sheet_override_rad``: the composed pilot's sheet while it is more than the sail
+controller's law, i.e. holding at a mark, out of irons, through a tack or jibe).
+The rudder and sheet are left to heading_controller_node and sail_controller_node.
 
 Marks come from the ``waypoints_enu_m`` parameter (``[east, north, ...]`` in the
 ``map`` frame, with ``waypoint_radii_m``) or from the latched
@@ -43,6 +44,8 @@ NODE_SPECS = [
     ParamSpec("status_period_s", 1.0, "time between /pilot/status messages (node clock)", "s", 0.05, 600.0),
 ]
 SPECS = pilot_specs() + HOST_SPECS + NODE_SPECS
+PLAIN_SHEET_SOURCES = ("polar", "fallback", "bear away", "none")
+"""Sheet sources that sail_controller_node reproduces by itself from the wind and the desired heading."""
 
 
 def marks_from_values(flat: list[float], radii: list[float]) -> list[Mark]:
@@ -85,7 +88,7 @@ class GuidanceNode(Node):
         self.validated: list[tuple[int, float]] = []
         self.tacks = self.jibes = 0
         self.last_mode = ""
-        self.hold_sheet_rad: float | None = None
+        self.sheet_override_rad: float | None = None
 
         def pub(t: topics.Topic) -> Any:
             return self.create_publisher(t.msg_class(), t.relative, t.qos.to_rclpy())
@@ -120,10 +123,10 @@ class GuidanceNode(Node):
             elif isinstance(ev, ManeuverStarted):
                 self.tacks += ev.maneuver == "tack"
                 self.jibes += ev.maneuver == "jibe"
-        hold_sheet = self.pilot.sheet_rad if self.pilot.sheet_source == "holding" else None
-        if hold_sheet != self.hold_sheet_rad:
-            self.hold_sheet_rad = hold_sheet
-            self._publish_status()  # sail_controller_node trims to it while holding: tell it now
+        override = self.pilot.sheet_rad if self._sheet_is_special() else None
+        if override != self.sheet_override_rad:
+            self.sheet_override_rad = override
+            self._publish_status()  # sail_controller_node trims to it while it is set: tell it now
         steer = self.pilot.steer_yaw_enu_rad
         if steer is not None:
             self.pub_heading.publish(float_msg(steer))
@@ -135,6 +138,11 @@ class GuidanceNode(Node):
             self.last_mode = mode
             if mode == "done":
                 self._publish_status()
+
+    def _sheet_is_special(self) -> bool:
+        """Whether the composed pilot's sheet now comes from more than the sail controller's law on the wind:
+        holding at a mark, recovering from irons, the mission done, or a tack or jibe under way."""
+        return self.pilot.sheet_source not in PLAIN_SHEET_SOURCES or self.pilot.maneuvering is not None
 
     def _publish_status(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -149,7 +157,7 @@ class GuidanceNode(Node):
             "tws_mps": st.tws_mps, "twa_rad": st.twa_rad, "tacks": self.tacks, "jibes": self.jibes,
             "sheet_source": st.sheet_source,
             "watchdog_overruns": sum(t.overruns for t in self.pilot.scheduler.tasks),
-            "hold_sheet_rad": "none" if self.hold_sheet_rad is None else self.hold_sheet_rad,
+            "sheet_override_rad": "none" if self.sheet_override_rad is None else self.sheet_override_rad,
         }
         for i, ts in self.validated:
             kv[f"wp{i + 1}_validated_s"] = ts

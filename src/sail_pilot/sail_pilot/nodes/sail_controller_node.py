@@ -5,9 +5,9 @@ the true wind estimated from ``/wind/apparent``, the heading and ``/gps/vel``
 (:class:`sail_pilot.wind_estimator.WindEstimator`). Sheet task (every
 ``periods.rudder_s``, as in the composed pilot): the sheet from the polar's best
 trim for (TWS, TWA), or the fallback law on the apparent wind angle, eased right
-out once ``/pilot/mode`` is ``done``; while it is ``holding``, the sheet guidance_node's
-holding asks for (``hold_sheet_rad`` in ``/pilot/status``), else the normal trim;
-publishes ``/cmd/sail``.
+out once ``/pilot/mode`` is ``done``; while guidance_node's composed pilot sets the sheet
+itself (``sheet_override_rad`` in ``/pilot/status``: holding at a mark, out of irons,
+through a tack or jibe), that sheet; publishes ``/cmd/sail``.
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ class SailControllerNode(Node):
         self.mode = "init"
         self.desired_yaw_enu_rad: float | None = None
         self.sheet_rad = self.cfg.max_sheet_rad
-        self.hold_sheet_rad: float | None = None
+        self.sheet_override_rad: float | None = None
         for t, cb in ((topics.PILOT_MODE, self._on_mode), (topics.PILOT_DESIRED_HEADING, self._on_desired),
                       (topics.PILOT_STATUS, self._on_status)):
             self.create_subscription(t.msg_class(), t.relative, cb, t.qos.to_rclpy())
@@ -72,8 +72,8 @@ class SailControllerNode(Node):
     def _on_status(self, msg: Any) -> None:
         for st in msg.status:
             if st.name == "guidance":
-                value = {kv.key: kv.value for kv in st.values}.get("hold_sheet_rad", "none")
-                self.hold_sheet_rad = None if value == "none" else float(value)
+                value = {kv.key: kv.value for kv in st.values}.get("sheet_override_rad", "none")
+                self.sheet_override_rad = None if value == "none" else float(value)
 
     def _on_desired(self, msg: Any) -> None:
         if math.isfinite(msg.data):
@@ -95,8 +95,8 @@ class SailControllerNode(Node):
         w, yaw = self.estimate, self.yaw_enu_rad
         if self.mode == "done":
             self.sheet_rad = self.cfg.done_sheet_rad
-        elif self.mode == "holding" and self.hold_sheet_rad is not None:
-            self.sheet_rad = self.hold_sheet_rad
+        elif self.sheet_override_rad is not None:
+            self.sheet_rad = self.sheet_override_rad
         elif w is not None and yaw is not None:
             desired_twa = w.twa_rad(self.desired_yaw_enu_rad) if self.desired_yaw_enu_rad is not None else None
             self.sheet_rad = self.sail.command(w.speed_mps, w.twa_rad(yaw), w.awa_rad, desired_twa).sheet_rad
