@@ -16,6 +16,9 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src" / "sail_bringup" / "test"))  # sweep_fakes, for the workers too
 import sweep_fakes  # noqa: E402
 
+# every server of the cluster listens on 127.0.0.1; its HTTP port moves on when another test run holds 8787
+pytestmark = pytest.mark.filterwarnings("ignore:Port 8787 is already in use:UserWarning")
+
 
 @pytest.fixture(scope="module")
 def cluster():
