@@ -109,6 +109,8 @@ guidance_node:
     maneuver.complete: true
     # start a tack only at this fraction of the recent cruising speed over ground; None: whatever the speed; allowed: float in [0, 1] or .nan (not set)
     maneuver.way_on_fraction: 0.8
+    # and at least this fraction of the true wind speed; None: no floor; allowed: float in [0, 2] or .nan (not set)
+    maneuver.min_tws_ratio: 0.05
     # time constant of the low-pass on the GPS speed over ground (s); allowed: float in [0.1, 3600] s
     maneuver.speed_smoothing_s: 10.0
     # decay time of the cruising speed (a peak of the SOG while sailing steadily) (s); allowed: float in [1, 86400] s

@@ -168,6 +168,8 @@ class ManeuverConfig(Validated):
     way_on_fraction: float | None = param(0.8, lo=0.0, hi=1.0, optional=True, unit="",
                                           doc="start a tack only at this fraction of the recent cruising speed "
                                               "over ground; None: whatever the speed")
+    min_tws_ratio: float | None = param(0.05, lo=0.0, hi=2.0, optional=True, unit="",
+                                        doc="and at least this fraction of the true wind speed; None: no floor")
     speed_smoothing_s: float = param(10.0, lo=0.1, hi=3600.0, unit="s",
                                      doc="time constant of the low-pass on the GPS speed over ground")
     speed_ref_tau_s: float = param(300.0, lo=1.0, hi=86400.0, unit="s",

@@ -12,7 +12,13 @@ the physics of a sailboat, not about any strategy's course selection:
 - **tack with way on** (``way_on_fraction``): a tack is only started once the
   speed over ground (low-passed, ``speed_smoothing_s``) is at least this
   fraction of the boat's recent cruising speed (the peak of that speed while
-  sailing steadily, decaying with ``speed_ref_tau_s``), or after ``max_wait_s``. A boat that has just come out of a
+  sailing steadily, decaying with ``speed_ref_tau_s``) and at least
+  ``min_tws_ratio`` times the true wind speed, or after ``max_wait_s``. The
+  ratio is the physics of the stall: the rudder's turning moment grows with the
+  boat speed squared, the sail's weather helm with the wind speed squared, so a
+  boat needs a given speed-to-wind ratio to steer through the wind whatever the
+  wind (the 1.8 m robot with the luff-8 sail gets through from 0.11 m/s in 2 m/s of wind, and
+  stalls from 0.08 m/s). A boat that has just come out of a
   tack, or out of irons, first gets its speed back; a tack started without it
   stalls head to wind (on the 1.8 m robot in 2 m/s of wind a tack takes 40 s
   from full speed and fails from a standstill).
@@ -49,12 +55,15 @@ class ManeuverGuard:
         self.speed_ref_mps = 0.0
         self.sog_mps = 0.0
         self._stamp_s: float | None = None
+        self.tws_mps: float | None = None
         self.deferred = 0
         """How many decisions were held back (for logs and tests)."""
 
-    def observe(self, now_s: float, sog_mps: float, steady: bool) -> None:
-        """The speed over ground now; ``steady``: sailing a course (no maneuver, recovery or holding)."""
+    def observe(self, now_s: float, sog_mps: float, steady: bool, tws_mps: float | None = None) -> None:
+        """The speed over ground now; ``steady``: sailing a course (no maneuver, recovery or holding);
+        ``tws_mps``: the true wind speed estimate (for ``min_tws_ratio``)."""
         c = self.config
+        self.tws_mps = tws_mps
         if self._stamp_s is None:
             dt, self.sog_mps = 0.0, sog_mps
         else:
@@ -67,8 +76,11 @@ class ManeuverGuard:
 
     def way_on(self) -> bool:
         """Whether the boat is fast enough to start a tack (always, with the rule off)."""
-        f = self.config.way_on_fraction
-        return f is None or self.sog_mps >= f * self.speed_ref_mps
+        c = self.config
+        if c.way_on_fraction is None:
+            return True
+        floor = c.min_tws_ratio * self.tws_mps if c.min_tws_ratio is not None and self.tws_mps else 0.0
+        return self.sog_mps >= max(c.way_on_fraction * self.speed_ref_mps, floor)
 
     def admit(self, now_s: float, current: Decision | None, d: Decision, wind_from_enu_rad: float | None,
               maneuvering: str | None) -> Decision | None:

@@ -24,7 +24,14 @@ Because a mark needs N consecutive fixes inside its circle (50 s at the default
 GPS period, more than a boat takes to cross a 25 m circle), the pilot holds
 inside it (mode ``holding``, :mod:`sail_pilot.holding`): it stops head to wind
 near the centre and creeps back when it drifts, until the mark is validated.
-Between fixes the position is dead-reckoned with the GPS velocity. Events
+Guidance says where to go; two shared layers make the boat get there whatever
+the strategy: the maneuver guard (:mod:`sail_pilot.maneuver`: a started tack is
+finished before a turn back is steered, and a tack waits for way on) and the
+in-irons recovery (:mod:`sail_pilot.irons`: no progress towards the heading near
+the wind for 30 s, mode ``recovery``: fall off with the sheet eased, build speed,
+hand back). Neither changes a strategy's course selection; through a tack the
+sail controller's bear-away easing is off. Between fixes the position is
+dead-reckoned with the GPS velocity. Events
 (waypoints, tacks and jibes, mode changes, watchdog overruns, mission done)
 are collected for :meth:`Pilot.drain_events`.
 """
@@ -303,7 +310,8 @@ class Pilot:
     def _release(self, now_s: float, steady: bool) -> None:
         """Feed the maneuver guard the speed; steer a held-back decision once it may be."""
         if self.fix is not None:
-            self.guard.observe(now_s, self.fix.sog_mps, steady and not self.maneuvering)
+            tws = self.wind_estimate.speed_mps if self.wind_estimate is not None else None
+            self.guard.observe(now_s, self.fix.sog_mps, steady and not self.maneuvering, tws)
         w = self.wind_estimate
         d = self.guard.release(now_s, self.decision, None if w is None else w.from_enu_rad, self.maneuvering)
         if d is not None:
