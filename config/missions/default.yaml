@@ -2,10 +2,12 @@
 # upwind mark, then runs to a downwind mark, each validated by 5 consecutive GPS fixes inside 25 m.
 # Mean wind from 150 deg (SSE) with gusts, a cross current and 0.3 m / 3.5 s Airy waves; the run
 # stops at 1823 s. The marks are placed so that the course takes about 1700-1800 s with the paper's
-# pilots (seed 1: sealeon WP1 1065 s, WP2 1677 s; over seeds 1-3 sealeon and alves finish in 1680-1760 s
-# or, one seed each, miss WP2); layline, which tacks on the layline instead of at every course
-# refresh, finishes in about 1450-1500 s. Mark 1 sits 15 deg off the wind axis: dead
-# upwind, the SeaLeon rule flips its close-hauled side at every 60 s course refresh.
+# pilots; layline, which tacks on the layline instead of at every course refresh, is faster. Mark 1
+# sits 15 deg off the wind axis: dead upwind, the SeaLeon rule flips its close-hauled side at every
+# 60 s course refresh. Marks unchanged by issue 5; measured with the pilot's shared maneuver guard and
+# in-irons recovery (seeds 1-3, committed physics at b60d505, with / without the committed polar):
+# sealeon finishes in 1571-1789 s / 1445-1603 s, layline in 1365-1411 s / 1448-1462 s, alves in
+# 1482-1605 s / 1578-1695 s; with the luff-8 sail: sealeon 1524-1780 s, layline 1462-1526 s.
 name: default
 description: windward-leeward course of paper 2 (First Class 8, wind from 150 deg, 25 m marks, 1823 s)
 boat: first_class_8

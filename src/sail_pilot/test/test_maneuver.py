@@ -67,3 +67,17 @@ def test_jibes_and_recovery_are_not_held_for_way_on_and_the_reference_decays() -
     before = g.speed_ref_mps
     g.observe(201.0, 0.5, steady=False)  # 100 s later: the reference has decayed by 1/e
     assert math.isclose(g.speed_ref_mps, before * math.exp(-1.0), rel_tol=1e-6)
+
+
+def test_a_slow_cruise_still_needs_a_speed_to_wind_ratio_to_tack() -> None:
+    g = ManeuverGuard(ManeuverConfig(way_on_fraction=0.8, min_tws_ratio=0.05, speed_smoothing_s=0.1))
+    for k in range(100):  # a small robot cruising at 0.08 m/s in 2 m/s of wind
+        g.observe(float(k), 0.08, steady=True, tws_mps=2.0)
+    assert not g.way_on()  # 0.08 is its cruise, but below 0.05 * 2 m/s: it would stall head to wind
+    assert g.admit(100.0, _d(45.0), _d(-45.0, "upwind", "tack"), WIND_FROM, None) is None
+    g.observe(101.0, 0.11, steady=True, tws_mps=2.0)
+    assert g.way_on() and g.release(101.0, _d(45.0), WIND_FROM, None) is not None
+    off = ManeuverGuard(ManeuverConfig(way_on_fraction=0.8, min_tws_ratio=None, speed_smoothing_s=0.1))
+    for k in range(100):
+        off.observe(float(k), 0.08, steady=True, tws_mps=2.0)
+    assert off.way_on()
