@@ -28,7 +28,7 @@ from sail_msgs_py.params import ParamSpec, declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.errors import PilotConfigError
 from sail_pilot.events import ManeuverStarted, WaypointValidated
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s, task_report
+from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s, task_report, task_time_s
 from sail_pilot.nodes.pilot_params import pilot_config, pilot_specs
 from sail_pilot.pilot import Pilot
 from sail_pilot.waypoints import Mark, Origin
@@ -113,7 +113,7 @@ class GuidanceNode(Node):
         self.get_logger().info(f"new mission from {topics.MISSION_WAYPOINTS.name}: {len(pts)} marks")
 
     def _tick(self) -> None:
-        t = now_s(self)
+        t = task_time_s(self, float(self.values["input_delay_s"]))
         if not self.pilot.run_due(t):
             return
         for ev in self.pilot.drain_events():

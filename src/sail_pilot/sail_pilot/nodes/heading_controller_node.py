@@ -21,7 +21,7 @@ from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.config import HeadingControllerConfig, TaskPeriods
 from sail_pilot.heading_controller import HeadingController
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, now_s, task_report
+from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, now_s, task_report, task_time_s
 from sail_pilot.nodes.pilot_params import specs_from_validated
 from sail_pilot.scheduler import TaskScheduler
 from sail_pilot.validation import from_mapping
@@ -29,7 +29,7 @@ from sail_pilot.validation import from_mapping
 SPECS = (specs_from_validated(HeadingControllerConfig, "heading.")
          + [s for s in specs_from_validated(TaskPeriods, "periods.") if s.name in ("periods.compass_s",
                                                                                  "periods.rudder_s")]
-         + HOST_SPECS[:1])
+         + HOST_SPECS[:2])
 
 
 class HeadingControllerNode(Node):
@@ -52,7 +52,8 @@ class HeadingControllerNode(Node):
         self.scheduler = TaskScheduler(now_s(self))
         self.scheduler.add("compass", float(v["periods.compass_s"]), self._compass)
         self.scheduler.add("rudder", float(v["periods.rudder_s"]), self._rudder)
-        self.create_timer(float(v["tick_s"]), lambda: self.scheduler.run_due(now_s(self)))
+        delay = float(v["input_delay_s"])
+        self.create_timer(float(v["tick_s"]), lambda: self.scheduler.run_due(task_time_s(self, delay)))
 
     def _on_desired(self, msg: Any) -> None:
         if math.isfinite(msg.data):

@@ -26,6 +26,9 @@ from sail_pilot.polar import Polar
 
 HOST_SPECS = [
     ParamSpec("tick_s", 0.05, "period of the timer that runs due pilot tasks (node clock)", "s", 0.001, 10.0),
+    ParamSpec("input_delay_s", 0.1, "pilot tasks run this long after their due time, so that the sensor "
+                                    "messages stamped at that time have crossed DDS (one /clock period in "
+                                    "simulation; a small actuation latency on a real boat)", "s", 0.0, 5.0),
     ParamSpec("polar", "", "polar for the sail controller and the strategies: a polar folder/CSV path, or a "
                            "boat name (config/polars/<boat>/); empty = no polar (fallback laws)"),
 ]
@@ -96,6 +99,11 @@ class SensorInbox:
 def now_s(node: Node) -> float:
     """The node's clock in seconds (simulation time under use_sim_time)."""
     return node.get_clock().now().nanoseconds * 1e-9
+
+
+def task_time_s(node: Node, input_delay_s: float) -> float:
+    """The time up to which pilot tasks may run now: the clock less the input delay (see ``input_delay_s``)."""
+    return now_s(node) - input_delay_s
 
 
 def float_msg(value: float) -> Any:

@@ -22,7 +22,7 @@ from sail_msgs_py import topics
 from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.config import SailControllerConfig, TaskPeriods, WindEstimatorConfig
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s, task_report
+from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s, task_report, task_time_s
 from sail_pilot.nodes.pilot_params import specs_from_validated
 from sail_pilot.sail_controller import SailController
 from sail_pilot.scheduler import TaskScheduler
@@ -64,7 +64,8 @@ class SailControllerNode(Node):
         self.scheduler.add("compass", float(v["periods.compass_s"]), self._compass)
         self.scheduler.add("wind", float(v["periods.wind_s"]), self._wind)
         self.scheduler.add("sheet", float(v["periods.rudder_s"]), self._sheet)
-        self.create_timer(float(v["tick_s"]), lambda: self.scheduler.run_due(now_s(self)))
+        delay = float(v["input_delay_s"])
+        self.create_timer(float(v["tick_s"]), lambda: self.scheduler.run_due(task_time_s(self, delay)))
 
     def _on_mode(self, msg: Any) -> None:
         self.mode = str(msg.data)
