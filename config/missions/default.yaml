@@ -5,9 +5,11 @@
 # pilots; layline, which tacks on the layline instead of at every course refresh, is faster. Mark 1
 # sits 15 deg off the wind axis: dead upwind, the SeaLeon rule flips its close-hauled side at every
 # 60 s course refresh. Marks unchanged by issue 5; measured with the pilot's shared maneuver guard and
-# in-irons recovery (seeds 1-3, committed physics at b60d505, with / without the committed polar):
-# sealeon finishes in 1571-1789 s / 1445-1603 s, layline in 1365-1411 s / 1448-1462 s, alves in
-# 1482-1605 s / 1578-1695 s; with the luff-8 sail: sealeon 1524-1780 s, layline 1462-1526 s.
+# in-irons recovery, seeds 1-3, on the committed physics (08b8929, sheeting angle 15 deg), with / without
+# the committed polar: sealeon finishes in 1630-1685 s / 1539-1646 s, layline in 1411-1441 s /
+# 1444-1461 s, alves in 1566-1609 s / 1580-1671 s; with a luff-8 sail on top: sealeon 1675-1797 s /
+# 1512-1786 s. Moving the marks out to bring sealeon's mean to 1700-1800 s would push those luff-8 runs
+# past the 1823 s limit, so the marks stay.
 name: default
 description: windward-leeward course of paper 2 (First Class 8, wind from 150 deg, 25 m marks, 1823 s)
 boat: first_class_8
