@@ -53,18 +53,22 @@ def record_step(group: ProcessGroup, env: dict, tmp: Path, rate: int, seconds: f
         env=env, cwd=HELPERS)
     proc = psutil.Process(rec.pid)
     rss: list[tuple[float, float]] = []
+    pub.wait_for_log("publishing", 60.0)  # CPU is counted over the publishing time only
     cpu0 = proc.cpu_times()
     t0 = time.monotonic()
     next_report = t0 + 60.0
+    cpu1, wall = None, 0.0
     while pub.poll() is None:
+        if cpu1 is None and "published" in pub.log_text():
+            cpu1, wall = proc.cpu_times(), time.monotonic() - t0
         if sample_rss:
             rss.append((time.monotonic() - t0, proc.memory_info().rss / 2**20))
             if time.monotonic() > next_report:
                 print(f"  ... {time.monotonic() - t0:.0f} s, recorder RSS {rss[-1][1]:.1f} MiB", flush=True)
                 next_report += 60.0
         time.sleep(1.0 if sample_rss else 0.1)
-    cpu1 = proc.cpu_times()
-    wall = time.monotonic() - t0
+    if cpu1 is None:
+        cpu1, wall = proc.cpu_times(), time.monotonic() - t0
     m = re.search(r"published (\d+) in ([0-9.]+) s \((\d+) msg/s\)", pub.log_text())
     published, pub_s = (int(m.group(1)), float(m.group(2))) if m else (0, float("nan"))
     rec.signal(signal.SIGINT)
@@ -76,7 +80,7 @@ def record_step(group: ProcessGroup, env: dict, tmp: Path, rate: int, seconds: f
     return {
         "target_hz": rate, "published": published, "pub_rate_hz": published / pub_s if pub_s else 0.0,
         "recorded": recorded, "missing": published - recorded, "dds_lost": sum(map(int, lost)),
-        "recorder_cpu_pct": 100.0 * ((cpu1.user + cpu1.system) - (cpu0.user + cpu0.system)) / wall,
+        "recorder_cpu_pct": 100.0 * ((cpu1.user + cpu1.system) - (cpu0.user + cpu0.system)) / max(wall, 1e-9),
         "bytes_per_msg": size / max(recorded, 1), "rss": rss,
     }
 
