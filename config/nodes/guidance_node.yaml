@@ -175,6 +175,8 @@ guidance_node:
     sealeon.broad_reach_offset_rad: 0.17453292519943295
     # period of the timer that runs due pilot tasks (node clock) (s); allowed: float in [0.001, 10] s
     tick_s: 0.05
+    # pilot tasks run this long after their due time, so that the sensor messages stamped at that time have crossed DDS (one /clock period in simulation; a small actuation latency on a real boat) (s); allowed: float in [0, 5] s
+    input_delay_s: 0.1
     # polar for the sail controller and the strategies: a polar folder/CSV path, or a boat name (config/polars/<boat>/); empty = no polar (fallback laws); allowed: a string
     polar: ''
     # mission origin latitude (the map frame's origin) (deg); allowed: float in [-90, 90] deg
