@@ -26,6 +26,10 @@ class ConfigNotFoundError(SailMsgsError, FileNotFoundError):
     """A configuration file or folder could not be found."""
 
 
+class ConfigFileError(SailMsgsError, ValueError):
+    """A configuration file exists but cannot be read or is not valid YAML."""
+
+
 def _candidates() -> list[Path]:
     out: list[Path] = []
     env = os.environ.get(CONFIG_ENV)
@@ -78,6 +82,23 @@ def resolve_config(kind: str, name_or_path: str | os.PathLike[str]) -> Path:
                 f"known {kind}: {', '.join(known) or 'none'}"
             )
     raise ConfigNotFoundError(f"{kind[:-1]} file {str(name_or_path)!r} does not exist")
+
+
+def read_config_yaml(kind: str, name_or_path: str | os.PathLike[str]) -> tuple[object, Path]:
+    """Resolve a config file (see :func:`resolve_config`) and parse its YAML: ``(data, path)``.
+
+    Raises :class:`ConfigNotFoundError` or :class:`ConfigFileError` (both :class:`SailMsgsError`), each
+    naming the file; callers re-raise them as their own package's error.
+    """
+    import yaml
+
+    path = resolve_config(kind, name_or_path)
+    try:
+        return yaml.safe_load(path.read_text(encoding="utf-8")), path
+    except yaml.YAMLError as exc:
+        raise ConfigFileError(f"{path}: not valid YAML: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigFileError(f"{path}: cannot read: {exc}") from None
 
 
 def ament_prefix_path() -> str:

@@ -72,3 +72,18 @@ def test_resolve_config(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None
         resolve_config("boats", "/no/such/boat.yaml")
     with pytest.raises(ConfigNotFoundError, match="allowed: boats"):
         resolve_config("spaceships", "x")
+
+
+def test_read_config_yaml(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from sail_msgs_py.paths import ConfigFileError, read_config_yaml
+
+    (tmp_path / "boats").mkdir()
+    (tmp_path / "boats" / "ok.yaml").write_text("name: ok\n")
+    (tmp_path / "boats" / "broken.yaml").write_text("name: [unclosed\n")
+    monkeypatch.setenv("SAILBOT_CONFIG", str(tmp_path))
+    data, path = read_config_yaml("boats", "ok")
+    assert data == {"name": "ok"} and path.name == "ok.yaml"
+    with pytest.raises(ConfigFileError, match=r"broken.yaml: not valid YAML"):
+        read_config_yaml("boats", "broken")
+    with pytest.raises(ConfigNotFoundError, match="known boats: broken, ok"):
+        read_config_yaml("boats", "nope")

@@ -21,12 +21,10 @@ import math
 import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
-import yaml
-
-from sail_msgs_py.paths import ConfigNotFoundError, resolve_config
+from sail_msgs_py.errors import SailMsgsError
+from sail_msgs_py.paths import read_config_yaml
 from sail_sim.errors import BoatFileError
 from sail_sim.hull import hull_speed_mps
 
@@ -286,11 +284,7 @@ def _cross_checks(path: str, b: BoatParams) -> None:
 def load_boat(path_or_name: str | os.PathLike[str]) -> BoatParams:
     """Load and validate a boat file, by path or preset name (``first_class_8``)."""
     try:
-        path = resolve_config("boats", path_or_name)
-    except ConfigNotFoundError as exc:
+        data, path = read_config_yaml("boats", path_or_name)
+    except SailMsgsError as exc:
         raise BoatFileError(str(exc)) from exc
-    try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise _err(str(path), f"cannot read: {exc}") from exc
     return boat_from_dict(data, str(path))

@@ -34,15 +34,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from sail_bringup.mission.errors import MissionError
 from sail_bringup.mission.fields import Fields
 from sail_bringup.mission.model import SUCCESS_RULES, Mission, StartPose, SuccessRule, Waypoint
 from sail_bringup.mission.overrides import TOP_KEYS, apply_overrides
+from sail_msgs_py.errors import SailMsgsError
 from sail_msgs_py.frames import KNOT_MPS, heading_deg_to_yaw_enu, wrap_pi
 from sail_msgs_py.geo import MODELS, enu_to_latlon, latlon_to_enu
-from sail_msgs_py.paths import ConfigNotFoundError, resolve_config
+from sail_msgs_py.paths import ConfigNotFoundError, read_config_yaml, resolve_config
 
 MAX_DURATION_S = 30 * 86400.0
 DEFAULT_DT_S = None
@@ -53,15 +52,9 @@ MAX_RANGE_M = 5.0e6
 def read_mission_dict(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
     """The raw mapping of a mission file (preset name or path) and the file path, for messages."""
     try:
-        path = resolve_config("missions", name_or_path)
-    except ConfigNotFoundError as exc:
+        data, path = read_config_yaml("missions", name_or_path)
+    except SailMsgsError as exc:
         raise MissionError(str(exc)) from None
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise MissionError(f"{path}: not valid YAML: {exc}") from None
-    except OSError as exc:
-        raise MissionError(f"{path}: cannot read: {exc}") from None
     if not isinstance(data, dict):
         raise MissionError(f"{path}: a mission file must be a mapping of sections, got {type(data).__name__}")
     return data, str(path)

@@ -29,10 +29,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from sail_bringup.sweep.errors import SweepError
-from sail_msgs_py.paths import ConfigNotFoundError, resolve_config
+from sail_msgs_py.errors import SailMsgsError
+from sail_msgs_py.paths import ConfigNotFoundError, read_config_yaml, resolve_config
 
 TOP_KEYS = ("name", "description", "base_mission", "set", "grid", "cases", "seeds", "labels")
 MAX_RUNS = 100_000
@@ -99,15 +98,9 @@ def format_value(value: Any) -> str:
 def load_experiment(name_or_path: str | Path) -> Experiment:
     """Read and validate an experiment file (preset name in ``config/experiments/`` or a path)."""
     try:
-        path = resolve_config("experiments", name_or_path)
-    except ConfigNotFoundError as exc:
+        data, path = read_config_yaml("experiments", name_or_path)
+    except SailMsgsError as exc:
         raise SweepError(str(exc)) from None
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise SweepError(f"{path}: not valid YAML: {exc}") from None
-    except OSError as exc:
-        raise SweepError(f"{path}: cannot read: {exc}") from None
     return experiment_from_dict(data, str(path), default_name=path.stem, base_dir=path.parent)
 
 
