@@ -133,6 +133,7 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
     died: NodeDiedError | None = None
     interrupted = False
     monitor: GraphMonitor | None = None
+    sim_end_s, codes = 0.0, {}
     try:
         with ros_session([]):
             monitor = GraphMonitor(marks, referee=referee[0] if referee else None,
@@ -154,7 +155,7 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
                 codes = launch.stop(order=stop_order)
                 monitor.close()
     finally:
-        launch.stop()
+        launch.stop()  # whatever happened above (rclpy failing to start included), no process is left behind
     wall = time.monotonic() - t_wall0
     summary = _summary(world, monitor, sim_end_s, graph, codes, bag_dir, died, interrupted)
     write_summary(out / "summary.json", summary)
