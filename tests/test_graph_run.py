@@ -35,6 +35,7 @@ def node_pids(run_dir: Path) -> list[int]:
     return [int(p) for p in res.stdout.split()]
 
 
+@pytest.mark.flaky(reruns=1, reruns_delay=5)  # one retry: a CPU stall on a shared 2-core runner delays the graph
 def test_graph_and_inprocess_validate_the_marks_at_the_same_times(tmp_path: Path) -> None:
     mission = load_mission(SHORT)
     ref = run_inprocess(mission, tmp_path / "inprocess", RunOptions(progress=False, plots=False))

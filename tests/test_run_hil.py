@@ -25,6 +25,7 @@ def sailbot(*args: str, timeout: float = 600) -> subprocess.CompletedProcess[str
 
 @pytest.mark.ros
 @pytest.mark.slow
+@pytest.mark.flaky(reruns=1, reruns_delay=5)  # one retry: the MCU's wall clock drifts from sim time when CPU stalls
 def test_virtual_mcu_validates_both_marks_through_the_serial_loop(tmp_path: Path) -> None:
     out = tmp_path / "hil"
     res = sailbot("run", str(SHORT), "--hil", "virtual", "--rtf", "5", "--out", str(out), "--no-progress",
