@@ -113,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"sailbot vpp: no cell converged for {boat.name}; nothing written")
         return 1
     extra: dict = {"grid": {"tws_mps": grid.tws_mps.round(6).tolist(), "twa_deg": grid.twa_deg.round(6).tolist()},
-                   "boat_file": boat.source_path}
+                   "boat_file": _display_path(boat.source_path)}
     if eq is not None and sim is not None:
         cmp = compare(eq, sim)
         print(f"cross-check simulation vs equilibrium: {cmp.summary()}")
@@ -135,3 +135,13 @@ def run(args: argparse.Namespace) -> int:
         paths = (*paths, plot_polar(main, out / "polar.png", boat.hull_speed_mps))
     print("wrote " + ", ".join(str(p) for p in paths))
     return 0
+
+
+def _display_path(path: str) -> str:
+    """The boat file relative to the current folder when it lies below it (no machine paths in polars)."""
+    from pathlib import Path
+
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
