@@ -1,7 +1,7 @@
 # A short two-mark course for the graph tests: noise and gusts off, so that the ROS graph and the
 # in-process engine sail the same boat in the same wind and must validate the marks at the same times.
 name: graph_short
-description: short reach-and-beat course for engine agreement tests (no noise, no gusts)
+description: short reach-and-beat course for engine agreement tests (no noise, no gusts; the reach to WP1 is 70 deg off the wind, well clear of any tack decision, so that DDS timing cannot flip one)
 boat: first_class_8
 origin: {lat_deg: 48.3600, lon_deg: -4.5500}
 start: {east_m: 0.0, north_m: 0.0, heading_deg: 90.0, speed_mps: 1.5}
@@ -16,7 +16,7 @@ sensors:
 waypoints:
   radius_m: 25.0
   points:
-    - {name: WP1, east_m: 350.0, north_m: -60.0}
+    - {name: WP1, east_m: 350.0, north_m: 60.0}
     - {name: WP2, east_m: 430.0, north_m: -260.0}
 pilot:
   strategy: layline

@@ -21,9 +21,8 @@ from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.config import HeadingControllerConfig, TaskPeriods
 from sail_pilot.heading_controller import HeadingController
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, now_s, task_report, task_time_s
+from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, start_tasks, task_report
 from sail_pilot.nodes.pilot_params import specs_from_validated
-from sail_pilot.scheduler import TaskScheduler
 from sail_pilot.validation import from_mapping
 
 SPECS = (specs_from_validated(HeadingControllerConfig, "heading.")
@@ -49,11 +48,9 @@ class HeadingControllerNode(Node):
         self.create_subscription(d.msg_class(), d.relative, self._on_desired, d.qos.to_rclpy())
         self.pub = self.create_publisher(topics.CMD_RUDDER.msg_class(), topics.CMD_RUDDER.relative,
                                          topics.CMD_RUDDER.qos.to_rclpy())
-        self.scheduler = TaskScheduler(now_s(self))
-        self.scheduler.add("compass", float(v["periods.compass_s"]), self._compass)
-        self.scheduler.add("rudder", float(v["periods.rudder_s"]), self._rudder)
-        delay = float(v["input_delay_s"])
-        self.create_timer(float(v["tick_s"]), lambda: self.scheduler.run_due(task_time_s(self, delay)))
+        self.scheduler = start_tasks(self, [("compass", float(v["periods.compass_s"]), self._compass),
+                                            ("rudder", float(v["periods.rudder_s"]), self._rudder)],
+                                     float(v["tick_s"]), float(v["input_delay_s"]))
 
     def _on_desired(self, msg: Any) -> None:
         if math.isfinite(msg.data):

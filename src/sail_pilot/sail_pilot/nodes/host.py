@@ -12,6 +12,7 @@ behave as in paper 2.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +24,7 @@ from sail_msgs_py.paths import ConfigNotFoundError, config_dir
 from sail_msgs_py.readings import GpsReading, ImuReading, WindReading
 from sail_pilot.errors import PilotConfigError
 from sail_pilot.polar import Polar
+from sail_pilot.scheduler import TaskScheduler
 
 HOST_SPECS = [
     ParamSpec("tick_s", 0.05, "period of the timer that runs due pilot tasks (node clock)", "s", 0.001, 10.0),
@@ -110,6 +112,17 @@ def float_msg(value: float) -> Any:
     from std_msgs.msg import Float64
 
     return Float64(data=float(value) if math.isfinite(value) else 0.0)
+
+
+def start_tasks(node: Node, tasks: Sequence[tuple[str, float, Callable[[float], Any]]], tick_s: float,
+                input_delay_s: float) -> TaskScheduler:
+    """A :class:`TaskScheduler` with ``(name, period_s, fn)`` tasks, driven by a node-clock timer every ``tick_s``
+    that runs what is due up to the clock less ``input_delay_s`` (see :func:`task_time_s`)."""
+    scheduler = TaskScheduler(now_s(node))
+    for name, period_s, fn in tasks:
+        scheduler.add(name, period_s, fn)
+    node.create_timer(tick_s, lambda: scheduler.run_due(task_time_s(node, input_delay_s)))
+    return scheduler
 
 
 def task_report(scheduler: Any) -> str:

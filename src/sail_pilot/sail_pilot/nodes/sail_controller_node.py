@@ -22,10 +22,9 @@ from sail_msgs_py import topics
 from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.config import SailControllerConfig, TaskPeriods, WindEstimatorConfig
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s, task_report, task_time_s
+from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, start_tasks, task_report
 from sail_pilot.nodes.pilot_params import specs_from_validated
 from sail_pilot.sail_controller import SailController
-from sail_pilot.scheduler import TaskScheduler
 from sail_pilot.validation import from_mapping
 from sail_pilot.wind_estimator import WindEstimate, WindEstimator
 
@@ -60,12 +59,10 @@ class SailControllerNode(Node):
             self.create_subscription(t.msg_class(), t.relative, cb, t.qos.to_rclpy())
         self.pub = self.create_publisher(topics.CMD_SAIL.msg_class(), topics.CMD_SAIL.relative,
                                          topics.CMD_SAIL.qos.to_rclpy())
-        self.scheduler = TaskScheduler(now_s(self))
-        self.scheduler.add("compass", float(v["periods.compass_s"]), self._compass)
-        self.scheduler.add("wind", float(v["periods.wind_s"]), self._wind)
-        self.scheduler.add("sheet", float(v["periods.rudder_s"]), self._sheet)
-        delay = float(v["input_delay_s"])
-        self.create_timer(float(v["tick_s"]), lambda: self.scheduler.run_due(task_time_s(self, delay)))
+        self.scheduler = start_tasks(self, [("compass", float(v["periods.compass_s"]), self._compass),
+                                            ("wind", float(v["periods.wind_s"]), self._wind),
+                                            ("sheet", float(v["periods.rudder_s"]), self._sheet)],
+                                     float(v["tick_s"]), float(v["input_delay_s"]))
 
     def _on_mode(self, msg: Any) -> None:
         self.mode = str(msg.data)
