@@ -4,8 +4,10 @@
 Runs the default mission (first ``--sim-s`` seconds, noise as in the mission) through
 ``sailbot run --engine graph`` at increasing real-time factors, recorder included. A
 factor passes when the simulator reports no overrun and no pilot node reports a watchdog
-overrun (a task found late by more than its period). For every factor it prints the
-overruns, and for the highest passing one the CPU use and peak memory of every node.
+overrun (a task found late by more than its period, i.e. a missed period). For every
+factor it prints the achieved factor and the overruns; for the highest passing one, the
+CPU use (over the simulated part of the run, start-up excluded) and the peak memory of
+every node, and of the launcher's monitor (this process).
 Figures, not assertions: the result depends on the machine and its load (printed).
 """
 
@@ -18,6 +20,7 @@ import shutil
 import tempfile
 import threading
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import psutil
@@ -28,41 +31,83 @@ from sail_bringup.mission import load_mission
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", "83")
+MONITOR = "sailbot run (monitor)"
 
 
-class Sampler(threading.Thread):
-    """Samples CPU time and RSS of every node process of a run (by its parameter file)."""
+def node_processes(run_dir: Path) -> dict[str, psutil.Process]:
+    """The node processes of a run, by node name (found by their parameter file)."""
+    rx = re.compile(re.escape(str(run_dir / "params")) + r"/(\w+)\.yaml")
+    out: dict[str, psutil.Process] = {}
+    for p in psutil.Process().children(recursive=True):
+        try:
+            m = rx.search(" ".join(p.cmdline()))
+        except (psutil.NoSuchProcess, psutil.AccessDenied, psutil.ZombieProcess):
+            continue
+        if m:
+            out[m.group(1)] = p
+    return out
 
-    def __init__(self, run_dir: Path) -> None:
+
+def cpu_s(p: psutil.Process) -> float | None:
+    try:
+        t = p.cpu_times()
+    except (psutil.NoSuchProcess, psutil.AccessDenied, psutil.ZombieProcess):
+        return None
+    return t.user + t.system
+
+
+@dataclass
+class Trial:
+    """CPU and memory of one run: CPU between the simulator's start and the stop, peak RSS throughout."""
+
+    run_dir: Path
+    rss_peak: dict[str, int] = field(default_factory=dict)
+    cpu0: dict[str, float] = field(default_factory=dict)
+    cpu1: dict[str, float] = field(default_factory=dict)
+    wall0: float = 0.0
+    wall1: float = 0.0
+    sim0: float = 0.0
+    sim1: float = 0.0
+
+    def snapshot(self) -> dict[str, float]:
+        procs = {**node_processes(self.run_dir), MONITOR: psutil.Process()}
+        return {k: v for k, v in ((k, cpu_s(p)) for k, p in procs.items()) if v is not None}
+
+    def observe(self, event: str, sim_s: float) -> None:
+        """The run's observer: CPU snapshots when the simulator starts and before the nodes stop."""
+        if event == "running":
+            self.cpu0, self.wall0, self.sim0 = self.snapshot(), time.monotonic(), sim_s
+        elif event == "stopping":
+            self.cpu1, self.wall1, self.sim1 = self.snapshot(), time.monotonic(), sim_s
+
+    @property
+    def span_s(self) -> float:
+        return max(self.wall1 - self.wall0, 1e-9)
+
+    def cpu_percent(self, name: str) -> float:
+        return 100.0 * (self.cpu1.get(name, 0.0) - self.cpu0.get(name, 0.0)) / self.span_s
+
+
+class MemorySampler(threading.Thread):
+    """Samples the RSS of every node process (and of this process) every 0.2 s."""
+
+    def __init__(self, trial: Trial) -> None:
         super().__init__(daemon=True)
-        self.run_dir, self.stop_flag = run_dir, threading.Event()
-        self.cpu_s: dict[str, float] = {}
-        self.rss_peak: dict[str, int] = {}
-        self.first: dict[str, float] = {}
-        self.last: dict[str, float] = {}
+        self.trial, self.stop_flag = trial, threading.Event()
 
     def run(self) -> None:
-        me = psutil.Process()
-        rx = re.compile(re.escape(str(self.run_dir / "params")) + r"/(\w+)\.yaml")
         while not self.stop_flag.is_set():
-            for p in me.children(recursive=True):
+            for name, p in {**node_processes(self.trial.run_dir), MONITOR: psutil.Process()}.items():
                 try:
-                    m = rx.search(" ".join(p.cmdline()))
-                    if not m:
-                        continue
-                    name = m.group(1)
-                    t = p.cpu_times()
-                    self.cpu_s[name] = t.user + t.system
-                    self.rss_peak[name] = max(self.rss_peak.get(name, 0), p.memory_info().rss)
-                    now = time.monotonic()
-                    self.first.setdefault(name, now)
-                    self.last[name] = now
+                    rss = p.memory_info().rss
                 except (psutil.NoSuchProcess, psutil.AccessDenied, psutil.ZombieProcess):
                     continue
+                self.trial.rss_peak[name] = max(self.trial.rss_peak.get(name, 0), rss)
             time.sleep(0.2)
 
 
 def overruns(run_dir: Path) -> dict[str, int]:
+    """Overruns each node reported in its log when it stopped (simulator and pilot nodes)."""
     out: dict[str, int] = {}
     for log in (run_dir / "logs").glob("*.log"):
         text = log.read_text(errors="replace")
@@ -80,43 +125,54 @@ def main() -> int:
     ap.add_argument("--rtf", default="10,20,30,50,75,100", help="real-time factors to try, ascending")
     ap.add_argument("--sim-s", type=float, default=600.0, help="simulated seconds per trial")
     ap.add_argument("--mission", default="default")
+    ap.add_argument("--verbose", action="store_true", help="print every trial's CPU use per node")
+    ap.add_argument("--keep", action="store_true", help="keep the run folders (logs, bags) and print where")
     args = ap.parse_args()
     base = Path(tempfile.mkdtemp(prefix="sailbot-bench-graph-"))
     mission = load_mission(args.mission, [f"duration_s={args.sim_s}"])
-    print(f"machine: {psutil.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
-    print(f"{'rtf':>6} {'wall s':>8} {'achieved':>9} {'sim overruns':>13} {'pilot overruns':>15}  verdict")
-    best: tuple[float, Sampler, float] | None = None
+    print(f"machine: {psutil.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start; "
+          f"executor {os.environ.get('SAILBOT_EXECUTOR', 'events')}")
+    print(f"{'rtf':>6} {'wall s':>8} {'achieved':>9} {'sim overruns':>13} {'pilot overruns':>15} {'CPU %':>7}  verdict")
+    best: tuple[float, Trial] | None = None
     for rtf in [float(x) for x in args.rtf.split(",")]:
-        run_dir = base / f"rtf{rtf:g}"
-        sampler = Sampler(run_dir)
+        trial = Trial(base / f"rtf{rtf:g}")
+        sampler = MemorySampler(trial)
         sampler.start()
         t0 = time.monotonic()
-        res = run_graph(mission, run_dir, RunOptions(progress=False, plots=False, stop_when_done=False),
-                        GraphOptions(real_time_factor=rtf))
+        run_graph(mission, trial.run_dir, RunOptions(progress=False, plots=False, stop_when_done=False),
+                  GraphOptions(real_time_factor=rtf, observer=trial.observe))
         wall = time.monotonic() - t0
         sampler.stop_flag.set()
         sampler.join()
-        ov = overruns(run_dir)
+        ov = overruns(trial.run_dir)
         sim_ov = ov.get("sim_node", -1)
         pilot_ov = sum(v for k, v in ov.items() if k != "sim_node")
         ok = sim_ov == 0 and pilot_ov == 0
-        span = max(sampler.last.get("sim_node", t0) - sampler.first.get("sim_node", t0), 1e-9)
-        print(f"{rtf:6g} {wall:8.1f} {res.sim_time_s / span:9.1f} {sim_ov:13d} {pilot_ov:15d}  "
-              f"{'pass' if ok else 'FAIL'}", flush=True)
+        total_cpu = sum(trial.cpu_percent(k) for k in trial.cpu1)
+        print(f"{rtf:6g} {wall:8.1f} {(trial.sim1 - trial.sim0) / trial.span_s:9.1f} {sim_ov:13d} {pilot_ov:15d} "
+              f"{total_cpu:7.0f}  {'pass' if ok else 'FAIL'}", flush=True)
+        if args.verbose:
+            print("    CPU: " + ", ".join(f"{k} {trial.cpu_percent(k):.0f}%" for k in sorted(trial.cpu1)))
+            if not ok:
+                print("    overruns: " + ", ".join(f"{k} {v}" for k, v in sorted(ov.items()) if v))
         if ok:
-            best = (rtf, sampler, span)
+            best = (rtf, trial)
+    if args.keep:
+        print(f"run folders kept in {base}")
     if best is None:
         print("no real-time factor passed")
         return 0
-    rtf, s, span = best
+    rtf, trial = best
     print(f"\nhighest real-time factor with zero overruns: {rtf:g}x")
-    print(f"per node at {rtf:g}x (CPU % of one core over the run, peak RSS):")
+    print(f"per process at {rtf:g}x (CPU % of one core while simulating, peak RSS):")
     total = 0
-    for name in sorted(s.rss_peak):
-        total += s.rss_peak[name]
-        print(f"  {name:24} {100 * s.cpu_s.get(name, 0.0) / span:6.1f} %  {s.rss_peak[name] / 2**20:7.1f} MB")
-    print(f"  {'whole graph':24} {'':8} {total / 2**20:7.1f} MB (goal: under 1536 MB)")
-    shutil.rmtree(base, ignore_errors=True)
+    for name in sorted(trial.rss_peak):
+        total += trial.rss_peak[name]
+        print(f"  {name:24} {trial.cpu_percent(name):6.1f} %  {trial.rss_peak[name] / 2**20:7.1f} MB")
+    cpu_all = sum(trial.cpu_percent(k) for k in trial.cpu1)
+    print(f"  {'whole graph':24} {cpu_all:6.1f} %  {total / 2**20:7.1f} MB (goal: under 1536 MB)")
+    if not args.keep:
+        shutil.rmtree(base, ignore_errors=True)
     return 0
 
 

@@ -11,6 +11,11 @@ shutdown into a clean exit (code 0), and a :class:`~sail_msgs_py.errors.SailbotE
 raised while building the node (a bad parameter, a missing boat file) into a
 one-line error on stderr and exit code 2. Once the node is built it logs
 ``node ready`` (:data:`READY_MESSAGE`), which launchers wait for.
+
+Nodes spin on rclpy's C++ ``EventsExecutor`` (about three times less CPU per
+callback than the Python ``SingleThreadedExecutor``; that is what lets the
+whole graph run at high real-time factors on two cores). ``SAILBOT_EXECUTOR=single``
+(:data:`EXECUTOR_ENV`) selects the Python executor instead.
 """
 
 from __future__ import annotations
@@ -26,6 +31,51 @@ EXIT_BAD_PARAMETER = 2
 READY_MESSAGE = "node ready"
 """Logged by :func:`spin_node` once the node is built; launchers wait for it."""
 READY_PATTERN = r"\bnode ready\b"
+EXECUTOR_ENV = "SAILBOT_EXECUTOR"
+EXECUTORS = ("events", "single")
+"""Allowed values of :data:`EXECUTOR_ENV`: rclpy's C++ EventsExecutor (default) or SingleThreadedExecutor."""
+SPIN_TIMEOUT_S = 0.5
+
+
+class ExecutorChoiceError(SailbotError):
+    """:data:`EXECUTOR_ENV` names no known executor."""
+
+
+def executor_name(value: str | None = None) -> str:
+    """The executor to spin nodes on: ``value``, else :data:`EXECUTOR_ENV`, else ``events``."""
+    import os
+
+    name = (value if value is not None else os.environ.get(EXECUTOR_ENV, "")).strip().lower() or EXECUTORS[0]
+    if name not in EXECUTORS:
+        raise ExecutorChoiceError(f"{EXECUTOR_ENV} = {name!r}: allowed: {', '.join(EXECUTORS)}")
+    return name
+
+
+def make_executor(name: str | None = None) -> Any:
+    """A new executor (see :func:`executor_name`); create it inside a ROS session."""
+    if executor_name(name) == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor()
+    from rclpy.executors import SingleThreadedExecutor
+
+    return SingleThreadedExecutor()
+
+
+def spin_forever(node: Any, executor: Any) -> None:
+    """Spin ``node`` on ``executor`` until the context shuts down.
+
+    A ``spin_once`` loop, not ``executor.spin()``: Jazzy's EventsExecutor.spin() neither returns
+    nor lets go of the CPU once a callback raises or a signal shuts the context down, while
+    ``spin_once`` hands both back to Python (the exception propagates, SIGINT becomes
+    KeyboardInterrupt or ExternalShutdownException).
+    """
+    executor.add_node(node)
+    try:
+        while node.context.ok():
+            executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
+    finally:
+        executor.remove_node(node)
 
 
 @contextlib.contextmanager
@@ -54,13 +104,14 @@ def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> 
     try:
         with ros_session(args):
             try:
+                executor = make_executor()
                 node = factory()
             except SailbotError as exc:
                 print(f"error: {exc}", file=sys.stderr, flush=True)
                 return EXIT_BAD_PARAMETER
             node.get_logger().info(READY_MESSAGE)
             try:
-                rclpy.spin(node)
+                spin_forever(node, executor)
             except Exception:
                 if rclpy.ok():
                     raise
@@ -94,6 +145,8 @@ class Probe:
         import rclpy
 
         self.node = rclpy.create_node(name)
+        self.executor = make_executor()
+        self.executor.add_node(self.node)
 
     def publisher(self, topic: Any, qos: Any = None) -> Any:
         """A publisher for a :class:`sail_msgs_py.topics.Topic` (its contract QoS unless ``qos`` is given)."""
@@ -109,13 +162,11 @@ class Probe:
         """Spin until ``predicate()`` is true (returns True) or ``timeout_s`` passes (returns False)."""
         import time
 
-        import rclpy
-
         deadline = time.monotonic() + timeout_s
         while not predicate():
             if time.monotonic() > deadline:
                 return False
-            rclpy.spin_once(self.node, timeout_sec=step_s)
+            self.executor.spin_once(timeout_sec=step_s)
         return True
 
     def spin_for(self, duration_s: float) -> None:
@@ -123,4 +174,6 @@ class Probe:
         self.spin_until(lambda: False, duration_s)
 
     def close(self) -> None:
+        with contextlib.suppress(Exception):
+            self.executor.remove_node(self.node)
         self.node.destroy_node()

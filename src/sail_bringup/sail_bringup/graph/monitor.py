@@ -118,6 +118,11 @@ class GraphMonitor:
     def done(self) -> bool:
         return self.mode == "done" or (bool(self.marks) and self.active_index is None)
 
+    @property
+    def ros_ok(self) -> bool:
+        """False once the ROS context is shut down (Ctrl-C reaches rclpy's handler in this process too)."""
+        return bool(self.probe.node.context.ok())
+
     def spin(self, duration_s: float) -> None:
         self.probe.spin_for(duration_s)
 

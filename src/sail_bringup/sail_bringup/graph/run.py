@@ -4,8 +4,9 @@ Steps: validate and resolve the mission (as the in-process engine does), write
 every node's parameter file into the run folder, start the nodes (the bag
 recorder included) with ``use_sim_time``, wait until the graph is connected,
 unpause the simulator, follow the mission with a progress bar, and stop at the
-mission's end or on Ctrl-C: pilot nodes first, then sensors, the simulator,
-and the recorder last so that the bag is finalised with everything in it.
+mission's end or on Ctrl-C: pause the simulator, then stop pilot nodes first,
+then sensors, the simulator, and the recorder last so that the bag is finalised
+with everything in it.
 Then ``summary.json`` and the plots (from the bag, through ``sailbot bag plot``).
 A node that dies stops everything; the error names it and shows its last log lines.
 """
@@ -15,7 +16,7 @@ from __future__ import annotations
 import contextlib
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -35,6 +36,8 @@ from sail_msgs_py import topics
 from sail_msgs_py.rosutil import ros_session
 
 POLL_S = 0.05
+PAUSE_TIMEOUT_S = 2.0
+"""How long the launcher waits for the simulator to pause at the end before it stops the nodes anyway."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,9 @@ class GraphOptions:
     """Give up (error) when the run takes longer than this in wall time (None: duration / rtf * 3 + 120)."""
     hil: HilSetup | None = None
     """A microcontroller in the loop (through serial_bridge_node) instead of the pilot nodes."""
+    observer: Callable[[str, float], None] | None = None
+    """Told ``("running", sim_s)`` once the simulator is unpaused and ``("stopping", sim_s)`` before the nodes
+    are stopped (``bench/graph.py`` measures CPU between the two)."""
 
 
 def _expected_links(record: bool, pilot: bool, extra: Sequence[NodeSpec]) -> list[tuple[Any, list[str], list[str]]]:
@@ -61,6 +67,8 @@ def _expected_links(record: bool, pilot: bool, extra: Sequence[NodeSpec]) -> lis
     sensors = list(SENSOR_NODES.values())
     links: list[tuple[Any, list[str], list[str]]] = [
         (topics.SIM_ODOM, ["sim_node"], sensors + rec),
+        (topics.SIM_TRUE_WIND, ["sim_node"], [SENSOR_NODES["wind_vane"], *rec]),
+        (topics.SIM_CURRENT, ["sim_node"], [SENSOR_NODES["water_speed"], *rec]),
         (topics.CLOCK, ["sim_node"], []),
     ]
     consumers = (["guidance_node", "sail_controller_node"] if pilot else []) + [s.name for s in extra if s.ros]
@@ -145,6 +153,7 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
                                        graph.startup_timeout_s)
                 monitor.publish_marks()
                 monitor.set_paused(False)
+                _tell(graph, "running", monitor.sim_time_s)
                 _follow(monitor, launch, mission, options, graph)
             except NodeDiedError as exc:
                 died = exc
@@ -152,6 +161,10 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
                 interrupted = True
             finally:
                 sim_end_s = monitor.sim_time_s
+                _tell(graph, "stopping", sim_end_s)
+                if died is None and monitor.ros_ok:  # freeze the simulation: nothing happens while nodes stop
+                    with contextlib.suppress(BringupError, KeyboardInterrupt):
+                        monitor.set_paused(True, timeout_s=PAUSE_TIMEOUT_S)
                 codes = launch.stop(order=stop_order)
                 monitor.close()
     finally:
@@ -172,6 +185,11 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
     if interrupted:
         raise KeyboardInterrupt
     return RunResult(out, summary, bool(summary["success"]), wall, sim_end_s, files)
+
+
+def _tell(graph: GraphOptions, event: str, sim_s: float) -> None:
+    if graph.observer is not None:
+        graph.observer(event, sim_s)
 
 
 def _follow(monitor: GraphMonitor, launch: GraphLaunch, mission: Mission, options: RunOptions,

@@ -27,8 +27,17 @@ from sail_msgs_py import msgconv, topics
 from sail_msgs_py.params import ParamSpec, declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_pilot.errors import PilotConfigError
-from sail_pilot.events import ManeuverStarted, WaypointValidated
-from sail_pilot.nodes.host import HOST_SPECS, SensorInbox, float_msg, load_polar, now_s, task_report, task_time_s
+from sail_pilot.events import ManeuverStarted, WatchdogOverrun, WaypointValidated
+from sail_pilot.nodes.host import (
+    HOST_SPECS,
+    OverrunLog,
+    SensorInbox,
+    float_msg,
+    load_polar,
+    now_s,
+    task_report,
+    task_time_s,
+)
 from sail_pilot.nodes.pilot_params import pilot_config, pilot_specs
 from sail_pilot.pilot import Pilot
 from sail_pilot.waypoints import Mark, Origin
@@ -89,6 +98,7 @@ class GuidanceNode(Node):
         self.tacks = self.jibes = 0
         self.last_mode = ""
         self.sheet_override_rad: float | None = None
+        self.overrun_log = OverrunLog(self)
 
         def pub(t: topics.Topic) -> Any:
             return self.create_publisher(t.msg_class(), t.relative, t.qos.to_rclpy())
@@ -123,6 +133,8 @@ class GuidanceNode(Node):
             elif isinstance(ev, ManeuverStarted):
                 self.tacks += ev.maneuver == "tack"
                 self.jibes += ev.maneuver == "jibe"
+            elif isinstance(ev, WatchdogOverrun):
+                self.overrun_log([ev])
         override = self.pilot.sheet_rad if self._sheet_is_special() else None
         if override != self.sheet_override_rad:
             self.sheet_override_rad = override

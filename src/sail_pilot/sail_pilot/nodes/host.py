@@ -23,6 +23,7 @@ from sail_msgs_py.params import ParamSpec
 from sail_msgs_py.paths import ConfigNotFoundError, config_dir
 from sail_msgs_py.readings import GpsReading, ImuReading, WindReading
 from sail_pilot.errors import PilotConfigError
+from sail_pilot.events import WatchdogOverrun
 from sail_pilot.polar import Polar
 from sail_pilot.scheduler import TaskScheduler
 
@@ -114,14 +115,44 @@ def float_msg(value: float) -> Any:
     return Float64(data=float(value) if math.isfinite(value) else 0.0)
 
 
+class OverrunLog:
+    """Logs watchdog overruns as warnings, at most one line per ``every_s`` of wall time (the rest are counted)."""
+
+    def __init__(self, node: Node, every_s: float = 5.0) -> None:
+        self.node, self.every_s = node, every_s
+        self._last_wall = -math.inf
+        self._unlogged = 0
+
+    def __call__(self, events: Sequence[WatchdogOverrun]) -> None:
+        import time
+
+        for ev in events:
+            now = time.monotonic()
+            if now - self._last_wall < self.every_s:
+                self._unlogged += 1
+                continue
+            more = f" ({self._unlogged} more since the last report)" if self._unlogged else ""
+            self.node.get_logger().warning(
+                f"watchdog: task {ev.task} ran {ev.late_s:.2f} s late at t = {ev.stamp_s:.2f} s "
+                f"({ev.missed_runs} period(s) missed, {ev.reason}){more}")
+            self._last_wall, self._unlogged = now, 0
+
+
 def start_tasks(node: Node, tasks: Sequence[tuple[str, float, Callable[[float], Any]]], tick_s: float,
                 input_delay_s: float) -> TaskScheduler:
     """A :class:`TaskScheduler` with ``(name, period_s, fn)`` tasks, driven by a node-clock timer every ``tick_s``
-    that runs what is due up to the clock less ``input_delay_s`` (see :func:`task_time_s`)."""
+    that runs what is due up to the clock less ``input_delay_s`` (see :func:`task_time_s`); overruns are logged
+    (:class:`OverrunLog`)."""
     scheduler = TaskScheduler(now_s(node))
     for name, period_s, fn in tasks:
         scheduler.add(name, period_s, fn)
-    node.create_timer(tick_s, lambda: scheduler.run_due(task_time_s(node, input_delay_s)))
+    log = OverrunLog(node)
+
+    def tick() -> None:
+        if scheduler.run_due(task_time_s(node, input_delay_s)) and scheduler.overruns:
+            log(scheduler.drain_overruns())
+
+    node.create_timer(tick_s, tick)
     return scheduler
 
 

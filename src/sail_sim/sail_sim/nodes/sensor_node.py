@@ -1,7 +1,7 @@
 """The sensor-emulator nodes: gps_node, wind_vane_node, imu_node and water_speed_node.
 
-Each subscribes to the simulator's ground truth (``/sim/odom``,
-``/sim/true_wind``, ``/sim/current``), gives it to its emulator core from
+Each subscribes to the simulator's ground truth (``/sim/odom``, and
+``/sim/true_wind`` for the wind vane, ``/sim/current`` for the log), gives it to its emulator core from
 ``sail_sim.sensors`` (which decides, on the simulation clock, when a reading
 is due, adds noise, latency and dropouts), and publishes what comes out on the
 contract topic with the sensor-data QoS. Parameters: ``sensor_params.py``.
@@ -33,18 +33,27 @@ class SensorKind:
     frame_id: str
     to_msgs: Callable[[Any, str], list[Any]]
     emulator: Callable[[SensorSuite], Any]
+    truth: tuple[str, ...] = ()
+    """The ground-truth vectors it needs besides ``/sim/odom``: ``true_wind`` and/or ``current``."""
 
+
+TRUTH_VECTORS: dict[str, tuple[topics.Topic, str]] = {
+    "true_wind": (topics.SIM_TRUE_WIND, "true_wind_enu_mps"),
+    "current": (topics.SIM_CURRENT, "current_enu_mps"),
+}
+"""Ground-truth vector topic and the :class:`TruthTracker` attribute it fills, by key."""
 
 KINDS: dict[str, SensorKind] = {
     # velocity first, then the fix: a subscriber that pairs them on the fix sees this fix's velocity
     "gps": SensorKind("gps", (topics.GPS_VEL, topics.GPS_FIX), "gps",
                       lambda r, f: [msgconv.gps_vel_msg(r, f), msgconv.gps_fix_msg(r, f)], lambda s: s.gps),
     "wind_vane": SensorKind("wind_vane", (topics.WIND_APPARENT,), topics.FRAME_BASE_LINK,
-                            lambda r, f: [msgconv.wind_msg(r, f)], lambda s: s.wind_vane),
+                            lambda r, f: [msgconv.wind_msg(r, f)], lambda s: s.wind_vane, ("true_wind",)),
     "imu": SensorKind("imu", (topics.IMU_DATA,), topics.FRAME_BASE_LINK,
                       lambda r, f: [msgconv.imu_msg(r, f)], lambda s: s.imu),
     "water_speed": SensorKind("water_speed", (topics.SPEED_WATER,), topics.FRAME_BASE_LINK,
-                              lambda r, f: [msgconv.water_speed_msg(r, f)], lambda s: s.water_speed),
+                              lambda r, f: [msgconv.water_speed_msg(r, f)], lambda s: s.water_speed,
+                              ("current",)),
 }
 
 
@@ -66,7 +75,8 @@ class SensorEmulatorNode(Node):
         self.published = 0
         sim = topics.SIM_ODOM
         self.create_subscription(sim.msg_class(), sim.relative, self._on_odom, sim.qos.to_rclpy())
-        for t, attr in ((topics.SIM_TRUE_WIND, "true_wind_enu_mps"), (topics.SIM_CURRENT, "current_enu_mps")):
+        for key in kind.truth:  # only what this sensor reads: every subscription costs a callback per message
+            t, attr = TRUTH_VECTORS[key]
             self.create_subscription(t.msg_class(), t.relative, self._vector_setter(attr), t.qos.to_rclpy())
 
     def _vector_setter(self, attr: str) -> Callable[[Any], None]:
