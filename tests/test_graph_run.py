@@ -54,6 +54,9 @@ def test_graph_and_inprocess_validate_the_marks_at_the_same_times(tmp_path: Path
     assert (tmp_path / "graph" / "plots" / "track.png").is_file()
     assert (tmp_path / "graph" / "params" / "sim_node.yaml").is_file()
     assert node_pids(tmp_path / "graph") == []
+    # the launcher paused the simulation before it stopped the nodes: nothing ran on past the mission
+    sim_log = (tmp_path / "graph" / "logs" / "sim_node.log").read_text()
+    assert "paused at t = " in sim_log.split("running at t = ", 1)[1], sim_log[-2000:]
 
 
 def start_run(out: Path) -> subprocess.Popen[str]:

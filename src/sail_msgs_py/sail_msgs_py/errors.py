@@ -19,3 +19,7 @@ class GeoError(SailMsgsError, ValueError):
 
 class ProcessError(SailMsgsError, RuntimeError):
     """A supervised node process failed to start, died, or did not stop."""
+
+
+class CdrError(SailMsgsError, ValueError):
+    """Serialized message bytes too short, or in an encapsulation this code does not read."""

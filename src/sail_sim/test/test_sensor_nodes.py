@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 
@@ -79,3 +80,50 @@ def test_sensor_nodes_publish_what_the_truth_implies(node_procs: ProcessGroup) -
     assert reading.yaw_enu_rad == pytest.approx(yaw, abs=1e-6)
     assert reading.roll_rad == pytest.approx(0.1, abs=0.05)
     assert msgconv.water_speed_from_msg(logs[-1]).speed_mps == pytest.approx(2.0, abs=1e-6)
+
+
+def test_gps_node_gives_the_fixes_of_its_core_while_skipping_odometry(node_procs: ProcessGroup) -> None:
+    """With noise and latency on, the node (which deserializes only the odometry it needs) publishes
+    exactly the fixes its emulator core gives when fed every odometry message."""
+    from sail_sim.nodes.sensor_params import core_config_dict, node_specs
+    from sail_sim.nodes.truth_tracker import TruthTracker
+    from sail_sim.sensors.suite import SensorSuite, SensorSuiteConfig
+
+    settings = {"seed": 11, "rate_hz": 2.0, "latency_s": 0.3, "position_sigma_m": 2.5, "position_tau_s": 30.0,
+                "velocity_sigma_mps": 0.05, "origin_lat_deg": ORIGIN[0], "origin_lon_deg": ORIGIN[1]}
+    node_procs.start_python("gps", "sail_sim.nodes.gps_node",
+                            ["--ros-args", *[a for k, v in settings.items() for a in ("-p", f"{k}:={v}")]])
+    node_procs.procs[0].wait_for_log(READY_PATTERN, 30)
+    truth = [(0.1 * k, 0.5 * k, 0.2 * k * k / 100.0, 1.2 + 0.01 * k, 2.0 + 0.01 * k) for k in range(1, 121)]
+    with ros_session([]):
+        probe = Probe("gps_probe")
+        pub_odom = probe.publisher(topics.SIM_ODOM)
+        fixes = probe.collect(topics.GPS_FIX)
+        vels = probe.collect(topics.GPS_VEL)
+        assert probe.spin_until(lambda: pub_odom.get_subscription_count() > 0, 20)
+        probe.spin_for(0.5)
+        for row in truth:  # 10 Hz of simulated time, 50 Hz of wall time: nothing is dropped
+            pub_odom.publish(odom(*row))
+            probe.spin_for(0.02)
+        probe.spin_until(lambda: len(fixes) >= 24, 10)
+        probe.close()
+    gps = node_procs.procs[0]
+    assert gps.stop() == 0
+    used, skipped = map(int, re.search(r"(\d+) odometry messages used, (\d+) skipped", gps.log_text()).groups())
+    assert used + skipped == len(truth) and skipped > used  # most of the 10 Hz odometry is never deserialized
+    values = {s.name: s.default for s in node_specs("gps")} | settings
+    cfg = SensorSuiteConfig.from_dict({"gps": core_config_dict("gps", values)}, where="test")
+    core = SensorSuite(cfg, ORIGIN[0], ORIGIN[1], 11, 0).gps
+    tracker, expected = TruthTracker(), []
+    for t, east, north, yaw, u in truth:
+        sample = tracker.update(t, east, north, 0.1, 0.0, yaw, u, 0.0, 0.0, 0.0, 0.0)
+        reading = core.sample(sample)
+        if reading is not None:
+            expected.append(reading)
+    got = [msgconv.gps_reading_from_msgs(f, v) for f, v in zip(fixes, vels, strict=True)]
+    assert len(expected) == 24  # 2 Hz from t = 0.1 to 11.6 s (released 0.3 s later)
+    assert [r.stamp_s for r in got] == pytest.approx([r.stamp_s for r in expected], abs=1e-6)
+    assert [r.lat_deg for r in got] == pytest.approx([r.lat_deg for r in expected], abs=1e-9)
+    assert [r.lon_deg for r in got] == pytest.approx([r.lon_deg for r in expected], abs=1e-9)
+    assert [r.sog_mps for r in got] == pytest.approx([r.sog_mps for r in expected], abs=1e-9)
+    assert [r.cog_enu_rad for r in got] == pytest.approx([r.cog_enu_rad for r in expected], abs=1e-9)

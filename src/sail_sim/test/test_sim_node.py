@@ -72,3 +72,29 @@ def test_unknown_boat_is_refused(node_procs: ProcessGroup) -> None:
     p = node_procs.start_python("sim_bad", "sail_sim.nodes.sim_node", ["--ros-args", "-p", "boat:=no_such_boat"])
     assert p.wait(60) == 2
     assert "no_such_boat" in p.log_text() and "first_class_8" in p.log_text()
+
+
+def test_an_unknown_executor_is_refused_before_the_node_starts(node_procs: ProcessGroup) -> None:
+    import os
+
+    env = dict(os.environ, SAILBOT_EXECUTOR="multi")
+    p = node_procs.start_python("sim_exec", "sail_sim.nodes.sim_node", ["--ros-args", "-p", "paused:=true"], env=env)
+    assert p.wait(60) == 2
+    assert "SAILBOT_EXECUTOR = 'multi': allowed: events, single" in p.log_text()
+
+
+def test_the_python_executor_still_runs_the_node(node_procs: ProcessGroup) -> None:
+    import os
+
+    env = dict(os.environ, SAILBOT_EXECUTOR="single")
+    sim = node_procs.start_python("sim_single", "sail_sim.nodes.sim_node", [
+        "--ros-args", "-p", "real_time_factor:=20.0"], env=env)
+    sim.wait_for_log(READY_PATTERN, 60)
+    with ros_session([]):
+        probe = Probe("sim_single_probe")
+        odoms = probe.collect(topics.SIM_ODOM)
+        assert probe.spin_until(lambda: len(odoms) >= 20, 30), f"{len(odoms)} odometry messages"
+        stamps = [msgconv.stamp_to_s(o.header.stamp) for o in odoms]
+        assert stamps == sorted(stamps) and stamps[-1] > stamps[0]
+        probe.close()
+    assert sim.stop() == 0

@@ -21,6 +21,7 @@ from typing import Any
 from sail_bringup.engine.metrics import RunMetrics, vmg_towards
 from sail_bringup.errors import BringupError
 from sail_msgs_py import msgconv, topics
+from sail_msgs_py.cdr import header_stamp_s
 from sail_msgs_py.frames import rpy_from_quaternion, wrap_pi
 from sail_msgs_py.rosutil import Probe
 
@@ -48,8 +49,10 @@ class GraphMonitor:
         sub(topics.CLOCK, lambda m: setattr(self, "sim_time_s", msgconv.stamp_to_s(m.clock)))
         sub(topics.PILOT_MODE, lambda m: setattr(self, "mode", str(m.data)))
         sub(topics.PILOT_STATUS, self._on_status)
-        sub(topics.SIM_TRUE_WIND, lambda m: setattr(self, "true_wind", (m.vector.x, m.vector.y)))
-        sub(topics.SIM_ODOM, self._on_odom)
+        # ground truth arrives serialized and is deserialized once per trajectory row (1 s), not at 10 Hz
+        self._wind_bytes: bytes | None = None
+        sub(topics.SIM_TRUE_WIND, lambda data: setattr(self, "_wind_bytes", data), raw=True)
+        sub(topics.SIM_ODOM, self._on_odom_bytes, raw=True)
         self.referee, self.origin = referee, origin
         if referee is not None:
             sub(topics.GPS_FIX, self._on_fix)
@@ -58,8 +61,18 @@ class GraphMonitor:
     def name(self, topic: topics.Topic) -> str:
         return f"/{self.ns}{topic.name}" if self.ns else topic.name
 
-    def _subscribe(self, topic: topics.Topic, cb: Any) -> None:
-        self.probe.node.create_subscription(topic.msg_class(), self.name(topic), cb, topic.qos.to_rclpy())
+    def _subscribe(self, topic: topics.Topic, cb: Any, raw: bool = False) -> None:
+        self.probe.node.create_subscription(topic.msg_class(), self.name(topic), cb, topic.qos.to_rclpy(), raw=raw)
+
+    def _on_odom_bytes(self, data: bytes) -> None:
+        if header_stamp_s(data) + 1e-9 < self._next_row_s:
+            return
+        from rclpy.serialization import deserialize_message
+
+        if self._wind_bytes is not None:
+            w = deserialize_message(self._wind_bytes, topics.SIM_TRUE_WIND.msg_class())
+            self.true_wind = (float(w.vector.x), float(w.vector.y))
+        self._on_odom(deserialize_message(data, topics.SIM_ODOM.msg_class()))
 
     def _on_fix(self, msg: Any) -> None:
         """Referee (HIL: the pilot is a microcontroller): the mission's waypoint rule on the emulated fixes."""

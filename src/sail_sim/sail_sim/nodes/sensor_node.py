@@ -1,14 +1,18 @@
 """The sensor-emulator nodes: gps_node, wind_vane_node, imu_node and water_speed_node.
 
 Each subscribes to the simulator's ground truth (``/sim/odom``, and
-``/sim/true_wind`` for the wind vane, ``/sim/current`` for the log), gives it to its emulator core from
-``sail_sim.sensors`` (which decides, on the simulation clock, when a reading
-is due, adds noise, latency and dropouts), and publishes what comes out on the
-contract topic with the sensor-data QoS. Parameters: ``sensor_params.py``.
+``/sim/true_wind`` for the wind vane, ``/sim/current`` for the log), gives it
+to its emulator core from ``sail_sim.sensors`` (which decides, on the
+simulation clock, when a reading is due, adds noise, latency and dropouts), and
+publishes what comes out on the contract topic with the sensor-data QoS.
+Odometry arrives serialized: a sensor slower than the odometry deserializes
+only the messages at which a reading is due (:mod:`sail_msgs_py.cdr` reads the
+stamp), the IMU every one. Parameters: ``sensor_params.py``.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -16,11 +20,14 @@ from typing import Any
 from rclpy.node import Node
 
 from sail_msgs_py import msgconv, topics
+from sail_msgs_py.cdr import header_stamp_s
+from sail_msgs_py.errors import CdrError
 from sail_msgs_py.frames import rpy_from_quaternion
 from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
 from sail_sim.nodes.sensor_params import core_config_dict, node_specs
 from sail_sim.nodes.truth_tracker import TruthTracker
+from sail_sim.sensors.base import EPS_S
 from sail_sim.sensors.suite import SensorSuite, SensorSuiteConfig
 
 
@@ -35,6 +42,8 @@ class SensorKind:
     emulator: Callable[[SensorSuite], Any]
     truth: tuple[str, ...] = ()
     """The ground-truth vectors it needs besides ``/sim/odom``: ``true_wind`` and/or ``current``."""
+    every_odom: bool = False
+    """It needs every odometry message (the IMU differentiates velocity), not only those when a reading is due."""
 
 
 TRUTH_VECTORS: dict[str, tuple[topics.Topic, str]] = {
@@ -50,7 +59,7 @@ KINDS: dict[str, SensorKind] = {
     "wind_vane": SensorKind("wind_vane", (topics.WIND_APPARENT,), topics.FRAME_BASE_LINK,
                             lambda r, f: [msgconv.wind_msg(r, f)], lambda s: s.wind_vane, ("true_wind",)),
     "imu": SensorKind("imu", (topics.IMU_DATA,), topics.FRAME_BASE_LINK,
-                      lambda r, f: [msgconv.imu_msg(r, f)], lambda s: s.imu),
+                      lambda r, f: [msgconv.imu_msg(r, f)], lambda s: s.imu, every_odom=True),
     "water_speed": SensorKind("water_speed", (topics.SPEED_WATER,), topics.FRAME_BASE_LINK,
                               lambda r, f: [msgconv.water_speed_msg(r, f)], lambda s: s.water_speed,
                               ("current",)),
@@ -73,8 +82,10 @@ class SensorEmulatorNode(Node):
         self.tracker = TruthTracker()
         self.pubs = [self.create_publisher(t.msg_class(), t.relative, t.qos.to_rclpy()) for t in kind.topics]
         self.published = 0
+        self.odom_skipped = 0
         sim = topics.SIM_ODOM
-        self.create_subscription(sim.msg_class(), sim.relative, self._on_odom, sim.qos.to_rclpy())
+        self._odom_type = sim.msg_class()
+        self.create_subscription(self._odom_type, sim.relative, self._on_odom_bytes, sim.qos.to_rclpy(), raw=True)
         for key in kind.truth:  # only what this sensor reads: every subscription costs a callback per message
             t, attr = TRUTH_VECTORS[key]
             self.create_subscription(t.msg_class(), t.relative, self._vector_setter(attr), t.qos.to_rclpy())
@@ -83,6 +94,20 @@ class SensorEmulatorNode(Node):
         def set_vector(msg: Any) -> None:
             setattr(self.tracker, attr, (float(msg.vector.x), float(msg.vector.y)))
         return set_vector
+
+    def _on_odom_bytes(self, data: bytes) -> None:
+        """Deserialize the odometry only when the emulator will use it (its stamp is read from the bytes)."""
+        if not self.kind.every_odom:
+            try:
+                t_s = header_stamp_s(data)
+            except CdrError:
+                t_s = math.inf  # cannot peek: deserialize and let the emulator decide
+            if t_s < self.emulator.next_event_s() - EPS_S:
+                self.odom_skipped += 1
+                return
+        from rclpy.serialization import deserialize_message
+
+        self._on_odom(deserialize_message(data, self._odom_type))
 
     def _on_odom(self, msg: Any) -> None:
         o = msg.pose.pose.orientation
@@ -98,6 +123,11 @@ class SensorEmulatorNode(Node):
         for pub, m in zip(self.pubs, self.kind.to_msgs(reading, self.frame_id), strict=True):
             pub.publish(m)
         self.published += 1
+
+
+    def close(self) -> None:
+        print(f"{self.get_name()}: {self.published} readings published; {self.tracker.samples} odometry messages "
+              f"used, {self.odom_skipped} skipped (no reading due)", flush=True)
 
 
 def run_kind(key: str, args: list[str] | None = None) -> int:

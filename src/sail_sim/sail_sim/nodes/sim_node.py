@@ -7,12 +7,12 @@ wall clock by ``real_time_factor``, publishes ``/clock`` (every
 ``publish_period_s``), and applies the latest ``/cmd/rudder`` and ``/cmd/sail``.
 It can start paused; the std_srvs/SetBool service ``/sim/pause`` pauses
 (``True``) and resumes (``False``). Pacing runs on the steady wall clock, so the
-node works with ``use_sim_time`` like every other node. The pacing timer ticks
-once per clock period of wall time (between 1 and 5 ms), so the graph sees a
-steady stream of small steps; after a late tick the backlog is spread over the
-next ticks (at most :data:`CATCH_UP_FACTOR` times the nominal advance each). If
-it falls more than ``max_catch_up_s`` behind it counts an overrun, logs it
-(rate-limited), and drops the backlog rather than falling ever further behind.
+node works with ``use_sim_time`` like every other node. The pacing
+(:mod:`sail_sim.pacing`) ticks once per clock period (1 to 5 ms of wall time),
+so the graph sees a steady stream of small steps, and spreads the backlog of a
+late tick over the next ticks. If it falls more than ``max_catch_up_s`` behind
+it counts an overrun, logs it (rate-limited), and drops the backlog rather than
+falling ever further behind.
 """
 
 from __future__ import annotations
@@ -32,14 +32,8 @@ from sail_msgs_py.rosutil import spin_node
 from sail_sim.boat import load_boat
 from sail_sim.environment import environment_from_config
 from sail_sim.nodes.sim_params import SPECS, environment_config
+from sail_sim.pacing import Pacer, tick_period_s
 from sail_sim.simulator import Simulator
-
-TICK_S = 0.005
-"""Longest wall-clock period of the pacing timer, s (shorter at high real-time factors, see below)."""
-MIN_TICK_S = 0.001
-"""Shortest wall-clock period of the pacing timer, s."""
-CATCH_UP_FACTOR = 2.0
-"""Behind its target, the simulator advances at most this many times its nominal amount per tick."""
 
 
 class SimNode(Node):
@@ -63,8 +57,6 @@ class SimNode(Node):
         self.steps = 0
         self._next_clock_s = 0.0
         self._next_pub_s = 0.0
-        self._wall0 = time.monotonic()
-        self._sim0 = self.sim.t_s
         self._last_overrun_log = -math.inf
         self._last_tick_wall: float | None = None
         self.max_tick_gap_s = 0.0
@@ -82,12 +74,10 @@ class SimNode(Node):
         from std_srvs.srv import SetBool
 
         self.create_service(SetBool, topics.SIM_PAUSE_SERVICE.lstrip("/"), self._on_pause)
-        # One tick per clock or truth period at most: the graph then sees a steady stream of small steps,
-        # not bursts of several periods at once (a burst wakes every node together and is a jump of
-        # simulated time to a node that was busy).
-        period_s = min(float(v["clock_period_s"]), float(v["publish_period_s"]))
-        self.tick_s = min(TICK_S, max(MIN_TICK_S, period_s / self.rtf))
-        self.create_timer(self.tick_s, self._tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        tick_s = tick_period_s(self.rtf, min(float(v["clock_period_s"]), float(v["publish_period_s"])))
+        self.pacer = Pacer(self.rtf, tick_s, float(v["max_catch_up_s"]), self.sim.dt_s)
+        self.pacer.anchor(time.monotonic(), self.sim.t_s)
+        self.create_timer(tick_s, self._tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._publish_clock()
         self._publish_truth()
         self.get_logger().info(
@@ -108,7 +98,7 @@ class SimNode(Node):
 
     def set_paused(self, paused: bool) -> None:
         if self.paused and not paused:
-            self._wall0, self._sim0 = time.monotonic(), self.sim.t_s  # re-anchor the pacing
+            self.pacer.anchor(time.monotonic(), self.sim.t_s)
             self._last_tick_wall = None
         self.paused = paused
         self.get_logger().info(f"{'paused' if paused else 'running'} at t = {self.sim.t_s:.3f} s")
@@ -120,19 +110,15 @@ class SimNode(Node):
         if self._last_tick_wall is not None:
             self.max_tick_gap_s = max(self.max_tick_gap_s, now - self._last_tick_wall)
         self._last_tick_wall = now
-        target_s = self._sim0 + (now - self._wall0) * self.rtf
-        max_behind_s = float(self.values["max_catch_up_s"]) * self.rtf
-        if target_s - self.sim.t_s > max_behind_s:
-            self.overruns += 1
+        step = self.pacer.target(now, self.sim.t_s)
+        if step.overrun:
+            self.overruns = self.pacer.overruns
             if now - self._last_overrun_log > 5.0:
                 self._last_overrun_log = now
                 self.get_logger().warning(
-                    f"overrun: {target_s - self.sim.t_s:.2f} s of simulated time behind at real-time factor "
+                    f"overrun: {step.behind_s:.2f} s of simulated time behind at real-time factor "
                     f"{self.rtf:g} ({self.overruns} overruns); dropping the backlog")
-            self._wall0, self._sim0 = now, self.sim.t_s
-            target_s = self.sim.t_s + self.sim.dt_s
-        # catching up (the tick came late), spread the backlog over the next ticks
-        target_s = min(target_s, self.sim.t_s + max(CATCH_UP_FACTOR * self.rtf * self.tick_s, self.sim.dt_s))
+        target_s = step.target_s
         while self.sim.t_s + 0.5 * self.sim.dt_s <= target_s:
             self.sim.step(self.rudder_cmd_rad, self.sheet_cmd_rad)
             self.steps += 1

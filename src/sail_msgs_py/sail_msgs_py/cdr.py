@@ -1,0 +1,33 @@
+"""Peek at a serialized ROS 2 message (CDR bytes, as a ``raw=True`` subscription delivers them).
+
+A node that needs one message in ten (a 1 Hz sensor fed 10 Hz odometry) reads
+the stamp here and deserializes only the messages it uses: deserializing a
+``nav_msgs/Odometry`` in rclpy costs about 30 us, this costs under 1 us.
+
+Layout (XCDR1, as rmw_fastrtps writes it): a 4-byte encapsulation header
+(``00 01`` little-endian, ``00 00`` big-endian, then two option bytes), then the
+message. A message whose first field is a ``std_msgs/Header`` starts with its
+``builtin_interfaces/Time`` stamp: ``int32 sec`` and ``uint32 nanosec``.
+No rclpy import.
+"""
+
+from __future__ import annotations
+
+import struct
+
+from sail_msgs_py.errors import CdrError
+
+_ENCAPSULATION = {b"\x00\x01": "<", b"\x00\x00": ">"}
+_STAMP_LE = struct.Struct("<iI")
+_STAMP_BE = struct.Struct(">iI")
+
+
+def header_stamp_s(data: bytes | bytearray | memoryview) -> float:
+    """The ``header.stamp`` of a serialized stamped message (first field a std_msgs/Header), s."""
+    if len(data) < 12:
+        raise CdrError(f"serialized message of {len(data)} bytes is too short for a header stamp (needs 12)")
+    order = _ENCAPSULATION.get(bytes(data[:2]))
+    if order is None:
+        raise CdrError(f"unknown CDR encapsulation {bytes(data[:2]).hex()}; allowed: 0001 (CDR_LE), 0000 (CDR_BE)")
+    sec, nanosec = (_STAMP_LE if order == "<" else _STAMP_BE).unpack_from(data, 4)
+    return sec + nanosec * 1e-9

@@ -1,0 +1,34 @@
+"""The header-stamp peek agrees with rclpy's serialization, and refuses what it cannot read."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from sail_msgs_py.cdr import header_stamp_s
+from sail_msgs_py.errors import CdrError
+
+
+@given(sec=st.integers(0, 2**31 - 1), nanosec=st.integers(0, 999_999_999))
+def test_the_stamp_of_serialized_odometry_and_vectors(sec: int, nanosec: int) -> None:
+    from geometry_msgs.msg import Vector3Stamped
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import serialize_message
+
+    for msg in (Odometry(), Vector3Stamped()):
+        msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nanosec
+        msg.header.frame_id = "map"
+        assert header_stamp_s(serialize_message(msg)) == sec + nanosec * 1e-9
+
+
+def test_big_endian_bytes_are_read_too() -> None:
+    data = b"\x00\x00\x00\x00" + (12).to_bytes(4, "big") + (500_000_000).to_bytes(4, "big")
+    assert header_stamp_s(data) == pytest.approx(12.5)
+
+
+def test_short_or_foreign_bytes_are_refused() -> None:
+    with pytest.raises(CdrError, match="5 bytes is too short"):
+        header_stamp_s(b"\x00\x01\x00\x00\x01")
+    with pytest.raises(CdrError, match="unknown CDR encapsulation 0003"):
+        header_stamp_s(b"\x00\x03\x00\x00" + bytes(8))
