@@ -37,6 +37,7 @@ CORE_MODULES = [
     "sail_drivers.nmea.convert",
     "sail_msgs_py.params",
     "sail_msgs_py.msgconv",
+    "sail_msgs_py.cdr",
     "sail_sim.nodes.sensor_params",
     "sail_sim.nodes.truth_tracker",
     "sail_sim.nodes.sim_params",
@@ -116,6 +117,7 @@ CORE_MODULES = [
     "sail_sim.forces",
     "sail_sim.simulator",
     "sail_sim.kernel_cache",
+    "sail_sim.pacing",
     # sail_drivers: serial bridge, NMEA driver and virtual MCU cores (the nodes are the only rclpy users)
     "sail_drivers.bridge.link",
     "sail_drivers.bridge.ptylink",

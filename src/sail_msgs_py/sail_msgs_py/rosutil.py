@@ -35,6 +35,7 @@ EXECUTOR_ENV = "SAILBOT_EXECUTOR"
 EXECUTORS = ("events", "single")
 """Allowed values of :data:`EXECUTOR_ENV`: rclpy's C++ EventsExecutor (default) or SingleThreadedExecutor."""
 SPIN_TIMEOUT_S = 0.5
+"""Longest wait of one ``spin_once``, s: how soon a node notices that its context was shut down."""
 
 
 class ExecutorChoiceError(SailbotError):
