@@ -4,11 +4,12 @@ A node that needs one message in ten (a 1 Hz sensor fed 10 Hz odometry) reads
 the stamp here and deserializes only the messages it uses: deserializing a
 ``nav_msgs/Odometry`` in rclpy costs about 30 us, this costs under 1 us.
 
-Layout (XCDR1, as rmw_fastrtps writes it): a 4-byte encapsulation header
-(``00 01`` little-endian, ``00 00`` big-endian, then two option bytes), then the
-message. A message whose first field is a ``std_msgs/Header`` starts with its
-``builtin_interfaces/Time`` stamp: ``int32 sec`` and ``uint32 nanosec``.
-No rclpy import.
+Layout: a 4-byte encapsulation header (XCDR1 as rmw_fastrtps writes it:
+``00 01`` little-endian, ``00 00`` big-endian; plain XCDR2: ``00 07``, ``00 06``;
+then two option bytes), then the message. A message whose first field is a
+``std_msgs/Header`` starts with its ``builtin_interfaces/Time`` stamp:
+``int32 sec`` and ``uint32 nanosec``, at the same place in all four. No rclpy
+import.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import struct
 
 from sail_msgs_py.errors import CdrError
 
-_ENCAPSULATION = {b"\x00\x01": "<", b"\x00\x00": ">"}
+_ENCAPSULATION = {b"\x00\x01": "<", b"\x00\x00": ">", b"\x00\x07": "<", b"\x00\x06": ">"}
 _STAMP_LE = struct.Struct("<iI")
 _STAMP_BE = struct.Struct(">iI")
 
@@ -28,6 +29,7 @@ def header_stamp_s(data: bytes | bytearray | memoryview) -> float:
         raise CdrError(f"serialized message of {len(data)} bytes is too short for a header stamp (needs 12)")
     order = _ENCAPSULATION.get(bytes(data[:2]))
     if order is None:
-        raise CdrError(f"unknown CDR encapsulation {bytes(data[:2]).hex()}; allowed: 0001 (CDR_LE), 0000 (CDR_BE)")
+        raise CdrError(f"unknown CDR encapsulation {bytes(data[:2]).hex()}; allowed: 0001 (CDR_LE), 0000 (CDR_BE), "
+                       "0007 (CDR2_LE), 0006 (CDR2_BE)")
     sec, nanosec = (_STAMP_LE if order == "<" else _STAMP_BE).unpack_from(data, 4)
     return sec + nanosec * 1e-9

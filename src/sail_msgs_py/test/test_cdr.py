@@ -22,8 +22,10 @@ def test_the_stamp_of_serialized_odometry_and_vectors(sec: int, nanosec: int) ->
         assert header_stamp_s(serialize_message(msg)) == sec + nanosec * 1e-9
 
 
-def test_big_endian_bytes_are_read_too() -> None:
-    data = b"\x00\x00\x00\x00" + (12).to_bytes(4, "big") + (500_000_000).to_bytes(4, "big")
+@pytest.mark.parametrize("encapsulation, order", [(b"\x00\x00", "big"), (b"\x00\x06", "big"),
+                                                 (b"\x00\x07", "little")])
+def test_big_endian_and_plain_xcdr2_bytes_are_read_too(encapsulation: bytes, order: str) -> None:
+    data = encapsulation + b"\x00\x00" + (12).to_bytes(4, order) + (500_000_000).to_bytes(4, order)  # type: ignore[arg-type]
     assert header_stamp_s(data) == pytest.approx(12.5)
 
 
@@ -32,3 +34,5 @@ def test_short_or_foreign_bytes_are_refused() -> None:
         header_stamp_s(b"\x00\x01\x00\x00\x01")
     with pytest.raises(CdrError, match="unknown CDR encapsulation 0003"):
         header_stamp_s(b"\x00\x03\x00\x00" + bytes(8))
+    with pytest.raises(CdrError, match="unknown CDR encapsulation 0009"):  # delimited XCDR2: a DHEADER first
+        header_stamp_s(b"\x00\x09\x00\x00" + bytes(12))

@@ -22,6 +22,7 @@ from sail_bringup.engine.metrics import RunMetrics, vmg_towards
 from sail_bringup.errors import BringupError
 from sail_msgs_py import msgconv, topics
 from sail_msgs_py.cdr import header_stamp_s
+from sail_msgs_py.errors import CdrError
 from sail_msgs_py.frames import rpy_from_quaternion, wrap_pi
 from sail_msgs_py.rosutil import Probe
 
@@ -65,8 +66,11 @@ class GraphMonitor:
         self.probe.node.create_subscription(topic.msg_class(), self.name(topic), cb, topic.qos.to_rclpy(), raw=raw)
 
     def _on_odom_bytes(self, data: bytes) -> None:
-        if header_stamp_s(data) + 1e-9 < self._next_row_s:
-            return
+        try:
+            if header_stamp_s(data) + 1e-9 < self._next_row_s:
+                return
+        except CdrError:
+            pass  # bytes it cannot peek into: deserialize them all
         from rclpy.serialization import deserialize_message
 
         if self._wind_bytes is not None:

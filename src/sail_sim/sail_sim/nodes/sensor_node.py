@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 
 from sail_msgs_py import msgconv, topics
 from sail_msgs_py.cdr import header_stamp_s
@@ -105,8 +106,6 @@ class SensorEmulatorNode(Node):
             if t_s < self.emulator.next_event_s() - EPS_S:
                 self.odom_skipped += 1
                 return
-        from rclpy.serialization import deserialize_message
-
         self._on_odom(deserialize_message(data, self._odom_type))
 
     def _on_odom(self, msg: Any) -> None:
@@ -123,7 +122,6 @@ class SensorEmulatorNode(Node):
         for pub, m in zip(self.pubs, self.kind.to_msgs(reading, self.frame_id), strict=True):
             pub.publish(m)
         self.published += 1
-
 
     def close(self) -> None:
         print(f"{self.get_name()}: {self.published} readings published; {self.tracker.samples} odometry messages "
