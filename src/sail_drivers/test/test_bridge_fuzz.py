@@ -23,7 +23,6 @@ from hil_fuzz import Good, fuzz_stream  # noqa: E402
 
 from sail_drivers.bridge.bridge import PortSpec, SerialBridge  # noqa: E402
 from sail_drivers.bridge.protocol import BridgeProtocol, RudderCommand, SheetCommand  # noqa: E402
-from sail_drivers.bridge.ptylink import PtyEnd  # noqa: E402
 from sail_drivers.hmc6343 import Hmc6343Responder  # noqa: E402
 from sail_drivers.nmea import Rsa, Transducer, Xdr, emit  # noqa: E402
 from sail_msgs_py.readings import ImuReading  # noqa: E402
@@ -44,14 +43,6 @@ def wait_for(pred, timeout_s: float) -> bool:
             return False
         time.sleep(0.01)
     return True
-
-
-@pytest.fixture
-def ptys(tmp_path: Path):
-    ends = {p: PtyEnd(tmp_path / p) for p in ("gps", "wind", "compass")}
-    yield ends
-    for e in ends.values():
-        e.remove()
 
 
 @pytest.mark.parametrize("seed", range(6))

@@ -112,14 +112,6 @@ class ToyBoat:
                 self.ends["wind"].write(emit(cv.mwv_from_wind_reading(w)).encode())
 
 
-@pytest.fixture
-def ptys(tmp_path: Path):
-    ends = {p: PtyEnd(tmp_path / p) for p in ("gps", "wind", "compass")}
-    yield ends
-    for e in ends.values():
-        e.remove()
-
-
 def test_mcu_sails_the_toy_boat_over_ptys_with_csv_log_and_right_rudder_sense(ptys, tmp_path: Path) -> None:
     scale = 20.0
     boat = ToyBoat(ptys, scale)
