@@ -12,6 +12,7 @@ behave as in paper 2.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -124,8 +125,6 @@ class OverrunLog:
         self._unlogged = 0
 
     def __call__(self, events: Sequence[WatchdogOverrun]) -> None:
-        import time
-
         for ev in events:
             now = time.monotonic()
             if now - self._last_wall < self.every_s:

@@ -53,7 +53,6 @@ class SimNode(Node):
         self.rudder_cmd_rad = 0.0
         self.sheet_cmd_rad = 0.0
         self.paused = bool(v["paused"])
-        self.overruns = 0
         self.steps = 0
         self._next_clock_s = 0.0
         self._next_pub_s = 0.0
@@ -90,6 +89,11 @@ class SimNode(Node):
                 setattr(self, attr, float(msg.data))
         return set_value
 
+    @property
+    def overruns(self) -> int:
+        """How often the simulator fell too far behind and dropped its backlog."""
+        return self.pacer.overruns
+
     def _on_pause(self, request: Any, response: Any) -> Any:
         self.set_paused(bool(request.data))
         response.success = True
@@ -111,13 +115,11 @@ class SimNode(Node):
             self.max_tick_gap_s = max(self.max_tick_gap_s, now - self._last_tick_wall)
         self._last_tick_wall = now
         step = self.pacer.target(now, self.sim.t_s)
-        if step.overrun:
-            self.overruns = self.pacer.overruns
-            if now - self._last_overrun_log > 5.0:
-                self._last_overrun_log = now
-                self.get_logger().warning(
-                    f"overrun: {step.behind_s:.2f} s of simulated time behind at real-time factor "
-                    f"{self.rtf:g} ({self.overruns} overruns); dropping the backlog")
+        if step.overrun and now - self._last_overrun_log > 5.0:
+            self._last_overrun_log = now
+            self.get_logger().warning(
+                f"overrun: {step.behind_s:.2f} s of simulated time behind at real-time factor "
+                f"{self.rtf:g} ({self.overruns} overruns); dropping the backlog")
         target_s = step.target_s
         while self.sim.t_s + 0.5 * self.sim.dt_s <= target_s:
             self.sim.step(self.rudder_cmd_rad, self.sheet_cmd_rad)
