@@ -17,6 +17,7 @@ No rclpy import.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from pathlib import Path
 from typing import Any, ClassVar
 
 from sail_msgs_py.validation import NO_VALUE, Spec, Validated, ValidationError, free, param, spec_of, text
@@ -30,6 +31,17 @@ MAX_WAVE_HEIGHT_M = 30.0
 """Largest plausible wave height, trough to crest, m."""
 MAX_OFFSET_M = 5.0e6
 """Largest distance of a station from the map origin, m."""
+DEFAULT_MARGIN_DEG = 1.0
+"""Area of a field file loaded around the track, on each side, degrees of latitude/longitude."""
+
+
+def resolve_path(value: str | Path, base_dir: str | Path | None) -> Path:
+    """A file named in an environment section (``file``, ``stations_csv``): ``~`` expanded, and a
+    relative path taken relative to ``base_dir`` (the mission file's folder) when there is one."""
+    p = Path(value).expanduser()
+    if not p.is_absolute() and base_dir is not None:
+        p = Path(base_dir) / p
+    return p
 
 
 class _Env(Validated):
@@ -68,7 +80,7 @@ class WindConfig(_Env):
     stations_csv: str = text("", doc="CSV of wind stations: t_s, station, east_m, north_m, speed_mps, from_deg")
     gusts: Any = free(None, doc="a mapping of gust settings (GustsConfig)")
     file: str = text("", doc="met-ocean field file (GRIB2 or NetCDF), relative to the mission file (sail_sim.fields)")
-    margin_deg: float = param(1.0, lo=0.0, hi=30.0, lo_open=True, unit="deg",
+    margin_deg: float = param(DEFAULT_MARGIN_DEG, lo=0.0, hi=30.0, lo_open=True, unit="deg",
                               doc="with file: area loaded around the track, on each side")
 
     def check(self) -> None:
@@ -104,7 +116,7 @@ class CurrentConfig(_Env):
     stations: Any = free(None, doc="a non-empty list of stations {east_m, north_m, to_deg, speed_mps}")
     nearest: int = param(2, lo=1, hi=1000, integer=True, doc="how many nearest stations are blended")
     file: str = text("", doc="met-ocean field file (GRIB2 or NetCDF), relative to the mission file (sail_sim.fields)")
-    margin_deg: float = param(1.0, lo=0.0, hi=30.0, lo_open=True, unit="deg",
+    margin_deg: float = param(DEFAULT_MARGIN_DEG, lo=0.0, hi=30.0, lo_open=True, unit="deg",
                               doc="with file: area loaded around the track, on each side")
 
     def check(self) -> None:
@@ -135,7 +147,7 @@ class WavesConfig(_Env):
     depth_m: float | None = param(None, lo=0.0, hi=11000.0, lo_open=True, unit="m", optional=True,
                                   doc="water depth (not set = deep water)")
     file: str = text("", doc="met-ocean field file (GRIB2 or NetCDF), relative to the mission file (sail_sim.fields)")
-    margin_deg: float = param(1.0, lo=0.0, hi=30.0, lo_open=True, unit="deg",
+    margin_deg: float = param(DEFAULT_MARGIN_DEG, lo=0.0, hi=30.0, lo_open=True, unit="deg",
                               doc="with file: area loaded around the track, on each side")
     update_s: float = param(60.0, lo=0.0, hi=86400.0, lo_open=True, unit="s",
                             doc="with file: how often the wave train is re-sampled at the boat")

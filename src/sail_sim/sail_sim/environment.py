@@ -56,6 +56,7 @@ from sail_sim.env_config import (
     GustsConfig,
     WavesConfig,
     WindConfig,
+    resolve_path,
 )
 from sail_sim.errors import EnvironmentConfigError
 from sail_sim.fields.seam import FieldCurrent, FieldWaves, FieldWind, field_source
@@ -105,12 +106,9 @@ def _wind(cfg: Any, seed: int, base_dir: Path | None, source: str, path: str, ct
     w = from_mapping(WindConfig, cfg, path, source)
     base: ConstantWind | StationWind | FieldWind
     if w.file:
-        base = field_source("wind", {"file": w.file, "margin_deg": w.margin_deg}, base_dir, *ctx)  # type: ignore[assignment]
+        base = field_source("wind", resolve_path(w.file, base_dir), *ctx, w.margin_deg)  # type: ignore[assignment]
     elif w.stations_csv:
-        p = Path(w.stations_csv).expanduser()
-        if not p.is_absolute() and base_dir is not None:
-            p = base_dir / p
-        base = StationWind.from_csv(p)
+        base = StationWind.from_csv(resolve_path(w.stations_csv, base_dir))
     else:
         assert w.from_deg is not None and w.speed_mps is not None  # WindConfig.check
         ve, vn = wind_from_deg_to_enu(w.from_deg, w.speed_mps)
@@ -130,7 +128,7 @@ def _current(cfg: Any, source: str, path: str, base_dir: Path | None, ctx: _Fiel
              ) -> UniformCurrent | StationCurrent | FieldCurrent:
     c = from_mapping(CurrentConfig, cfg, path, source)
     if c.file:
-        return field_source("current", {"file": c.file, "margin_deg": c.margin_deg}, base_dir, *ctx)  # type: ignore[return-value]
+        return field_source("current", resolve_path(c.file, base_dir), *ctx, c.margin_deg)  # type: ignore[return-value]
     if c.stations is not None:
         rows = []
         for i, s in enumerate(c.stations):
@@ -175,10 +173,7 @@ def with_absolute_paths(cfg: Mapping[str, Any] | None, base_dir: str | Path | No
         if isinstance(section, dict):
             for key in ("file", "stations_csv"):
                 if isinstance(section.get(key), str) and section[key]:
-                    p = Path(section[key]).expanduser()
-                    if not p.is_absolute() and base_dir is not None:
-                        p = Path(base_dir) / p
-                    section[key] = str(p.resolve())
+                    section[key] = str(resolve_path(section[key], base_dir).resolve())
     return out
 
 
@@ -203,8 +198,7 @@ def environment_from_config(cfg: Mapping[str, Any] | None, seed: int = 0, base_d
     if top.waves is not None:
         wv = from_mapping(WavesConfig, top.waves, at("waves"), source)
         if wv.file:
-            wave_field = field_source("waves", {"file": wv.file, "margin_deg": wv.margin_deg, "update_s": wv.update_s,
-                                                "depth_m": wv.depth_m}, bd, *ctx)
+            wave_field = field_source("waves", resolve_path(wv.file, bd), *ctx, wv.margin_deg, wv.update_s, wv.depth_m)
         else:
             wave = _waves(top.waves, source, at("waves"))
     return Environment(

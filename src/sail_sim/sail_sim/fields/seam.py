@@ -8,9 +8,7 @@ that validating a mission and then running it reads each file once.
 
 from __future__ import annotations
 
-import math
 from collections import OrderedDict
-from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -18,33 +16,13 @@ import numpy as np
 
 from sail_sim.errors import EnvironmentConfigError
 from sail_sim.fields.grid import FieldGrid
-from sail_sim.fields.site import DEFAULT_MARGIN_DEG, FieldSite, parse_time
+from sail_sim.fields.site import FieldSite, parse_time
 from sail_sim.fields.sources import FieldCurrent, FieldWaves, FieldWind, load_field
 
-__all__ = ["FieldCurrent", "FieldWaves", "FieldWind", "field_source", "resolve_path"]
+__all__ = ["FieldCurrent", "FieldWaves", "FieldWind", "field_source"]
 
 _CACHE: OrderedDict[tuple[Any, ...], FieldGrid] = OrderedDict()
 CACHE_SIZE = 6
-
-
-def resolve_path(value: Any, where: str, base_dir: Path | None) -> Path:
-    """``where.file`` as a path; relative paths are relative to ``base_dir`` (the mission's folder)."""
-    if not isinstance(value, str | Path) or not str(value):
-        raise EnvironmentConfigError(f"{where}.file must be a path string, got {value!r}")
-    p = Path(value).expanduser()
-    if not p.is_absolute() and base_dir is not None:
-        p = base_dir / p
-    return p
-
-
-def _number(cfg: Mapping[str, Any], key: str, where: str, lo: float, hi: float, default: float | None
-            ) -> float | None:
-    v = cfg.get(key, default)
-    if v is None:
-        return None
-    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) or not lo < v <= hi:
-        raise EnvironmentConfigError(f"{where}.{key} = {v!r} is out of range; allowed: a number in ({lo:g}, {hi:g}]")
-    return float(v)
 
 
 def _grid(kind: str, path: Path, site: FieldSite, start: np.datetime64, margin: float) -> FieldGrid:
@@ -64,20 +42,22 @@ def _grid(kind: str, path: Path, site: FieldSite, start: np.datetime64, margin: 
     return grid
 
 
-def field_source(kind: str, cfg: Mapping[str, Any], base_dir: Path | None, site: FieldSite | None,
-                 start_time: Any) -> FieldWind | FieldCurrent | FieldWaves:
-    """The source of ``kind`` (wind, current, waves) for one ``{file: ...}`` mapping."""
-    path = resolve_path(cfg.get("file"), kind, base_dir)
+def field_source(kind: str, path: Path, site: FieldSite | None, start_time: Any, margin_deg: float,
+                 update_s: float = 60.0, depth_m: float | None = None) -> FieldWind | FieldCurrent | FieldWaves:
+    """The source of ``kind`` (wind, current, waves) read from the field file ``path``.
+
+    The values come validated from the environment section's declarations
+    (:mod:`sail_sim.env_config`): ``margin_deg`` (area loaded around the track, each side),
+    ``update_s`` (waves: how often the train is re-sampled at the boat, s), ``depth_m`` (waves:
+    water depth, m; None = deep water).
+    """
     if site is None:
         raise EnvironmentConfigError(f"{kind}.file {path}: a field file needs the mission's origin, track and "
                                      "duration (run it from a mission, or give the node origin parameters)")
-    margin = _number(cfg, "margin_deg", kind, 0.0, 30.0, DEFAULT_MARGIN_DEG)
-    update = _number(cfg, "update_s", kind, 0.0, 86400.0, 60.0)  # waves only (other kinds refuse the key)
-    depth = _number(cfg, "depth_m", kind, 0.0, 1.0e4, None)
     start = parse_time(start_time, "environment.start_time") if start_time is not None else np.datetime64("NaT", "ns")
-    grid = _grid(kind, path, site, start, float(margin or DEFAULT_MARGIN_DEG))  # every key checked: now read
+    grid = _grid(kind, path, site, start, float(margin_deg))
     if kind == "wind":
         return FieldWind(grid)
     if kind == "current":
         return FieldCurrent(grid)
-    return FieldWaves(grid, float(update or 60.0), depth)
+    return FieldWaves(grid, float(update_s), depth_m)

@@ -20,7 +20,6 @@ from sail_msgs_py.geo import Model, enu_to_latlon, latlon_to_enu
 from sail_sim.fields.errors import FieldFileError
 
 TRACK_STEP_M = 2000.0
-DEFAULT_MARGIN_DEG = 1.0
 
 
 def parse_time(value: object, where: str) -> np.datetime64:
