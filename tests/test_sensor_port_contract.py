@@ -23,7 +23,7 @@ from sail_drivers.bridge.link import SerialLink
 from sail_drivers.mcu.ports import SerialSensors
 from sail_drivers.nmea import convert as cv
 from sail_drivers.nmea import emit
-from sail_msgs_py import msgconv
+from sail_msgs_py import msgconv, wire
 from sail_msgs_py.readings import GpsReading, ImuReading, WindReading
 from sail_pilot.nodes.host import SensorInbox
 
@@ -66,7 +66,7 @@ def _feed_inbox(inbox: SensorInbox, kind: str, r: Any) -> None:
     elif kind == "wind":
         inbox.on_wind(msgconv.wind_msg(r))
     else:
-        inbox.on_imu(msgconv.imu_msg(r))
+        inbox.on_imu_cdr(wire.imu_cdr(r))  # as the graph's raw subscription delivers it
 
 
 def _read(port: Any, kind: str) -> Any:

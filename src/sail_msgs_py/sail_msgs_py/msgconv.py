@@ -1,7 +1,9 @@
 """Conversions between sailbot's domain values and the standard ROS messages of DESIGN section 4.
 
 ``*_msg(...)`` functions build rclpy messages (their message packages are
-imported lazily, so importing this module does not import rclpy). ``*_from_msg``
+imported lazily, so importing this module does not import rclpy); the messages
+that go out at every simulator step are written as CDR bytes by
+:mod:`sail_msgs_py.wire`, and their ``*_msg`` builders deserialize those bytes. ``*_from_msg``
 functions only read attributes, so they work on rclpy messages and on the
 messages that ``rosbags`` deserialises alike (bag analysis uses them too).
 
@@ -39,8 +41,6 @@ NAVSAT_STATUS_NO_FIX = -1
 NAVSAT_STATUS_FIX = 0
 NAVSAT_SERVICE_GPS = 1
 COVARIANCE_TYPE_DIAGONAL_KNOWN = 2
-UNKNOWN_COVARIANCE = [-1.0] + [0.0] * 8
-"""REP-145: a field that the sensor does not provide."""
 
 
 def ns_to_s(ns: int) -> float:
@@ -67,6 +67,13 @@ def _set_stamp(header: Any, t_s: float, frame_id: str) -> None:
     header.stamp.sec = ns // 1_000_000_000
     header.stamp.nanosec = ns % 1_000_000_000
     header.frame_id = frame_id
+
+
+def _from_cdr(data: bytes, cls: type[Any]) -> Any:
+    """The rclpy message of class ``cls`` that the CDR ``data`` hold."""
+    from rclpy.serialization import deserialize_message
+
+    return deserialize_message(data, cls)
 
 
 def time_msg(t_s: float) -> Any:
@@ -115,12 +122,9 @@ def _gps_reading(t_s: float, lat: float, lon: float, ve: float, vn: float, var_h
 
 
 def wind_msg(r: WindReading, frame_id: str = FRAME_BASE_LINK) -> Any:
-    from geometry_msgs.msg import Vector3Stamped
-
-    m = Vector3Stamped()
-    _set_stamp(m.header, r.stamp_s, frame_id)
-    m.vector.x, m.vector.y = (float(v) for v in r.velocity_flu_mps)
-    return m
+    """A ``geometry_msgs/Vector3Stamped``: the apparent air velocity in ``frame_id`` (FLU), m/s."""
+    vx, vy = (float(v) for v in r.velocity_flu_mps)
+    return vector3_stamped_msg(r.stamp_s, vx, vy, 0.0, frame_id)
 
 
 def wind_reading_from_msg(m: Any) -> WindReading:
@@ -128,44 +132,41 @@ def wind_reading_from_msg(m: Any) -> WindReading:
 
 
 def vector3_stamped_msg(t_s: float, x: float, y: float, z: float = 0.0, frame_id: str = FRAME_MAP) -> Any:
+    """A ``geometry_msgs/Vector3Stamped`` (the bytes of :func:`sail_msgs_py.wire.vector3_stamped_cdr`)."""
     from geometry_msgs.msg import Vector3Stamped
 
-    m = Vector3Stamped()
-    _set_stamp(m.header, t_s, frame_id)
-    m.vector.x, m.vector.y, m.vector.z = float(x), float(y), float(z)
-    return m
+    from sail_msgs_py import wire
+
+    return _from_cdr(wire.vector3_stamped_cdr(t_s, x, y, z, frame_id), Vector3Stamped)
 
 
 def imu_msg(r: ImuReading, frame_id: str = FRAME_BASE_LINK, roll_pitch_sigma_rad: float = math.radians(1.0)) -> Any:
+    """A ``sensor_msgs/Imu`` of a reading (the bytes of :func:`sail_msgs_py.wire.imu_cdr`)."""
     from sensor_msgs.msg import Imu
 
-    m = Imu()
-    _set_stamp(m.header, r.stamp_s, frame_id)
-    qx, qy, qz, qw = quaternion_from_rpy(r.roll_rad, r.pitch_rad, r.yaw_enu_rad)
-    m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w = qx, qy, qz, qw
-    rp = roll_pitch_sigma_rad**2
-    m.orientation_covariance = [rp, 0.0, 0.0, 0.0, rp, 0.0, 0.0, 0.0, float(r.yaw_sigma_rad) ** 2]
-    if r.gyro_flu_radps is None:
-        m.angular_velocity_covariance = list(UNKNOWN_COVARIANCE)
-    else:
-        m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = (float(v) for v in r.gyro_flu_radps)
-    if r.accel_flu_mps2 is None:
-        m.linear_acceleration_covariance = list(UNKNOWN_COVARIANCE)
-    else:
-        m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = (
-            float(v) for v in r.accel_flu_mps2)
-    return m
+    from sail_msgs_py import wire
+
+    return _from_cdr(wire.imu_cdr(r, frame_id, roll_pitch_sigma_rad), Imu)
 
 
 def imu_reading_from_msg(m: Any) -> ImuReading:
-    o = m.orientation
-    roll, pitch, yaw = rpy_from_quaternion(o.x, o.y, o.z, o.w)
-    gyro = None if m.angular_velocity_covariance[0] == -1 else (
-        float(m.angular_velocity.x), float(m.angular_velocity.y), float(m.angular_velocity.z))
-    acc = None if m.linear_acceleration_covariance[0] == -1 else (
-        float(m.linear_acceleration.x), float(m.linear_acceleration.y), float(m.linear_acceleration.z))
-    return _imu_reading(stamp_to_s(m.header.stamp), (float(roll), float(pitch), float(yaw)), gyro, acc,
-                        float(m.orientation_covariance[8]))
+    """The reading in a ``sensor_msgs/Imu`` (rclpy or rosbags message)."""
+    o, w, a = m.orientation, m.angular_velocity, m.linear_acceleration
+    return imu_reading_from_values(stamp_to_s(m.header.stamp), (float(o.x), float(o.y), float(o.z), float(o.w)),
+                                   float(m.orientation_covariance[8]),
+                                   (float(w.x), float(w.y), float(w.z)), float(m.angular_velocity_covariance[0]),
+                                   (float(a.x), float(a.y), float(a.z)), float(m.linear_acceleration_covariance[0]))
+
+
+def imu_reading_from_values(t_s: float, quaternion: tuple[float, float, float, float], yaw_var: float,
+                            gyro: tuple[float, float, float], gyro_cov0: float,
+                            acc: tuple[float, float, float], acc_cov0: float) -> ImuReading:
+    """The reading of an Imu message's fields (:func:`imu_reading_from_msg`, :func:`sail_msgs_py.wire.imu_from_cdr`):
+    the attitude from the ENU quaternion, the yaw sigma from ``orientation_covariance[8]`` (rad^2), a gyro or
+    accelerometer with ``covariance[0] = -1`` absent (REP-145)."""
+    roll, pitch, yaw = rpy_from_quaternion(*quaternion)
+    return _imu_reading(t_s, (float(roll), float(pitch), float(yaw)), None if gyro_cov0 == -1 else gyro,
+                        None if acc_cov0 == -1 else acc, yaw_var)
 
 
 def _imu_reading(t_s: float, rpy: tuple[float, float, float], gyro: tuple[float, float, float] | None,
@@ -272,19 +273,13 @@ def odom_state(t_s: float, east_m: float, north_m: float, roll_rad: float, yaw_e
 
 
 def odom_msg(s: OdomState) -> Any:
-    """A ``nav_msgs/Odometry`` (frame ``map``, child ``base_link``) carrying ``s``."""
+    """A ``nav_msgs/Odometry`` (frame ``map``, child ``base_link``) carrying ``s`` (the bytes of
+    :func:`sail_msgs_py.wire.odometry_cdr`)."""
     from nav_msgs.msg import Odometry
 
-    m = Odometry()
-    _set_stamp(m.header, s.t_s, FRAME_MAP)
-    m.child_frame_id = FRAME_BASE_LINK
-    m.pose.pose.position.x, m.pose.pose.position.y = s.east_m, s.north_m
-    o = m.pose.pose.orientation
-    o.x, o.y, o.z, o.w = s.quaternion
-    tw = m.twist.twist
-    tw.linear.x, tw.linear.y = s.u_ground_mps, s.v_ground_mps
-    tw.angular.x, tw.angular.y, tw.angular.z = s.angular_radps
-    return m
+    from sail_msgs_py import wire
+
+    return _from_cdr(wire.odometry_cdr(s), Odometry)
 
 
 def odom_state_from_msg(m: Any) -> OdomState:
@@ -296,13 +291,13 @@ def odom_state_from_msg(m: Any) -> OdomState:
 
 
 def accel_msg(t_s: float, ax_mps2: float, ay_mps2: float, frame_id: str = FRAME_BASE_LINK) -> Any:
-    """A ``geometry_msgs/AccelStamped``: linear acceleration (m/s^2) in ``frame_id``."""
+    """A ``geometry_msgs/AccelStamped``: linear acceleration (m/s^2) in ``frame_id`` (the bytes of
+    :func:`sail_msgs_py.wire.accel_stamped_cdr`)."""
     from geometry_msgs.msg import AccelStamped
 
-    m = AccelStamped()
-    _set_stamp(m.header, t_s, frame_id)
-    m.accel.linear.x, m.accel.linear.y = float(ax_mps2), float(ay_mps2)
-    return m
+    from sail_msgs_py import wire
+
+    return _from_cdr(wire.accel_stamped_cdr(t_s, ax_mps2, ay_mps2, frame_id), AccelStamped)
 
 
 def path_msg(t_s: float, marks_enu_m: Sequence[tuple[float, float]], frame_id: str = FRAME_MAP) -> Any:

@@ -1,4 +1,4 @@
-"""The header-stamp peek agrees with rclpy's serialization, and refuses what it cannot read."""
+"""The header-stamp peek agrees with rclpy's serialization and msgconv.stamp_to_s, and refuses what it cannot read."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from sail_msgs_py.cdr import header_stamp_s
 from sail_msgs_py.errors import CdrError
+from sail_msgs_py.msgconv import stamp_to_s
 
 
 @given(sec=st.integers(0, 2**31 - 1), nanosec=st.integers(0, 999_999_999))
@@ -15,11 +16,15 @@ def test_the_stamp_of_serialized_odometry_and_vectors(sec: int, nanosec: int) ->
     from geometry_msgs.msg import Vector3Stamped
     from nav_msgs.msg import Odometry
     from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
 
     for msg in (Odometry(), Vector3Stamped()):
         msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nanosec
         msg.header.frame_id = "map"
-        assert header_stamp_s(serialize_message(msg)) == sec + nanosec * 1e-9
+        assert header_stamp_s(serialize_message(msg)) == stamp_to_s(msg.header.stamp)  # the one conversion
+    clock = Clock()
+    clock.clock.sec, clock.clock.nanosec = sec, nanosec
+    assert header_stamp_s(serialize_message(clock)) == stamp_to_s(clock.clock) == (sec * 10**9 + nanosec) / 10**9
 
 
 @pytest.mark.parametrize("encapsulation, order", [(b"\x00\x00", "big"), (b"\x00\x06", "big"),

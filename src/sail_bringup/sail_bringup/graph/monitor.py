@@ -24,7 +24,7 @@ from sail_bringup.engine.outputs import EventWriter
 from sail_bringup.engine.summary import RunSummary
 from sail_bringup.errors import BringupError
 from sail_bringup.graph.specs import MONITOR_NODE
-from sail_msgs_py import msgconv, topics
+from sail_msgs_py import msgconv, topics, wire
 from sail_msgs_py.cdr import header_stamp_s
 from sail_msgs_py.errors import CdrError
 from sail_msgs_py.lockstep import ack_msg
@@ -81,7 +81,7 @@ class GraphMonitor:
         self._next_row_s = 0.0
         node = self.probe.node
         sub = self._subscribe
-        sub(topics.CLOCK, lambda m: setattr(self, "sim_time_s", msgconv.stamp_to_s(m.clock)))
+        sub(topics.CLOCK, lambda data: setattr(self, "sim_time_s", header_stamp_s(data)), raw=True)
         sub(topics.PILOT_MODE, lambda m: setattr(self, "mode", str(m.data)))
         sub(topics.PILOT_STATUS, self._on_status)
         # ground truth arrives serialized and is deserialized once per trajectory row (1 s), not at 10 Hz
@@ -111,21 +111,15 @@ class GraphMonitor:
             if header_stamp_s(data) + 1e-9 < self._next_row_s:
                 return
         except CdrError:
-            pass  # bytes it cannot peek into: deserialize them all
-        from rclpy.serialization import deserialize_message
+            pass  # bytes it cannot peek into: decode them all
+        self._deserialize_row(data, self._wind_bytes, force=False)
 
-        if self._wind_bytes is not None:
-            w = deserialize_message(self._wind_bytes, topics.SIM_TRUE_WIND.msg_class())
-            self.true_wind = (float(w.vector.x), float(w.vector.y))
-        self._on_odom(deserialize_message(data, topics.SIM_ODOM.msg_class()))
-
-    def _deserialize_row(self, data: bytes, wind: bytes | None) -> None:
-        from rclpy.serialization import deserialize_message
-
+    def _deserialize_row(self, data: bytes, wind: bytes | None, force: bool = True) -> None:
+        """Decode the odometry (and the true wind of its step) with :mod:`sail_msgs_py.wire`."""
         if wind is not None:
-            w = deserialize_message(wind, topics.SIM_TRUE_WIND.msg_class())
-            self.true_wind = (float(w.vector.x), float(w.vector.y))
-        self._on_odom(deserialize_message(data, topics.SIM_ODOM.msg_class()), force=True)
+            _, w = wire.vector3_from_cdr(wind)
+            self.true_wind = (w[0], w[1])
+        self._on_odom(wire.odometry_from_cdr(data), force=force)
 
     def _on_lockstep_odom(self, data: bytes) -> None:
         """Lock-step: a row at every row instant and at the end (the in-process engine's rows), none after done.
@@ -192,8 +186,7 @@ class GraphMonitor:
             elif st.name == "guidance":
                 self.status = kv
 
-    def _on_odom(self, msg: Any, force: bool = False) -> None:
-        s = msgconv.odom_state_from_msg(msg)
+    def _on_odom(self, s: msgconv.OdomState, force: bool = False) -> None:
         if s.t_s + 1e-9 < self._next_row_s and not force:
             return
         self._next_row_s = s.t_s + TRAJECTORY_PERIOD_S

@@ -19,7 +19,7 @@ from typing import Any
 
 from rclpy.node import Node
 
-from sail_msgs_py import msgconv, topics
+from sail_msgs_py import msgconv, topics, wire
 from sail_msgs_py.lockstep import ack_msg, next_step_k, step_index
 from sail_msgs_py.params import ParamSpec
 from sail_msgs_py.paths import ConfigNotFoundError, config_dir
@@ -79,8 +79,8 @@ class SensorInbox:
         return self.compass.take()
 
     def subscribe(self, node: Node, gps: bool = True, wind: bool = True, compass: bool = True) -> None:
-        def sub(t: topics.Topic, cb: Any) -> None:
-            node.create_subscription(t.msg_class(), t.relative, cb, t.qos.to_rclpy())
+        def sub(t: topics.Topic, cb: Any, raw: bool = False) -> None:
+            node.create_subscription(t.msg_class(), t.relative, cb, t.qos.to_rclpy(), raw=raw)
 
         if gps:
             sub(topics.GPS_VEL, self.on_vel)
@@ -88,13 +88,15 @@ class SensorInbox:
         if wind:
             sub(topics.WIND_APPARENT, self.on_wind)
         if compass:
-            sub(topics.IMU_DATA, self.on_imu)
+            sub(topics.IMU_DATA, self.on_imu_cdr, raw=True)  # the fastest sensor: decoded without rclpy messages
 
     def on_wind(self, msg: Any) -> None:
         self.wind.put(msgconv.wind_reading_from_msg(msg))
 
-    def on_imu(self, msg: Any) -> None:
-        self.compass.put(msgconv.imu_reading_from_msg(msg))
+    def on_imu_cdr(self, data: bytes) -> None:
+        """A serialized ``/imu/data`` message (the fastest sensor: decoded by :mod:`sail_msgs_py.wire`
+        without building an rclpy message)."""
+        self.compass.put(wire.imu_from_cdr(data))
 
     def on_vel(self, msg: Any) -> None:
         self._vel = msg

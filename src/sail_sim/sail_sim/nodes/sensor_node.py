@@ -7,10 +7,12 @@ engine uses too (:func:`sail_sim.sensors.truth.truth_from_odometry`), gives it
 to its emulator core from ``sail_sim.sensors`` (which decides, on the
 simulation clock, when a reading is due, adds noise, latency and dropouts), and
 publishes what comes out on the contract topic with the sensor-data QoS.
-Odometry arrives serialized: a sensor slower than the odometry deserializes
-only the messages at which a reading is due (:mod:`sail_msgs_py.cdr` reads the
-stamp); the truth vectors arrive serialized too and are deserialized only when a
-reading uses them (the latest of each). Parameters: ``sensor_params.py``.
+Odometry arrives serialized: a sensor slower than the odometry decodes only
+the messages at which a reading is due (:mod:`sail_msgs_py.cdr` reads the
+stamp), and decodes them with :mod:`sail_msgs_py.wire` (the fields it uses, not
+a whole rclpy message); the truth vectors arrive serialized too and are decoded
+only when a reading uses them (the latest of each); the readings go out as the
+bytes their message builders write. Parameters: ``sensor_params.py``.
 """
 
 from __future__ import annotations
@@ -21,9 +23,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from rclpy.node import Node
-from rclpy.serialization import deserialize_message
 
-from sail_msgs_py import msgconv, topics
+from sail_msgs_py import msgconv, topics, wire
 from sail_msgs_py.cdr import header_stamp_s
 from sail_msgs_py.errors import CdrError
 from sail_msgs_py.lockstep import SENSOR_TOL_S, ack_msg, next_step_k, step_index
@@ -62,7 +63,7 @@ KINDS: dict[str, SensorKind] = {
     "wind_vane": SensorKind("wind_vane", (topics.WIND_APPARENT,), topics.FRAME_BASE_LINK,
                             lambda r, f: [msgconv.wind_msg(r, f)], lambda s: s.wind_vane, ("true_wind",)),
     "imu": SensorKind("imu", (topics.IMU_DATA,), topics.FRAME_BASE_LINK,
-                      lambda r, f: [msgconv.imu_msg(r, f)], lambda s: s.imu, ("accel",)),
+                      lambda r, f: [wire.imu_cdr(r, f)], lambda s: s.imu, ("accel",)),
     "water_speed": SensorKind("water_speed", (topics.SPEED_WATER,), topics.FRAME_BASE_LINK,
                               lambda r, f: [msgconv.water_speed_msg(r, f)], lambda s: s.water_speed,
                               ("current",)),
@@ -106,11 +107,10 @@ class SensorEmulatorNode(Node):
         return keep
 
     def _read_vectors(self) -> dict[str, tuple[float, float]]:
-        """The truth vectors now: the kept bytes deserialized (once per kept message)."""
+        """The truth vectors now: the kept bytes decoded (once per kept message)."""
         for key, data in self._vector_bytes.items():
-            msg = deserialize_message(data, TRUTH_VECTORS[key].msg_class())
-            v = msg.accel.linear if key == "accel" else msg.vector
-            self.vectors[key] = (float(v.x), float(v.y))
+            _, v = wire.accel_from_cdr(data) if key == "accel" else wire.vector3_from_cdr(data)
+            self.vectors[key] = (v[0], v[1])
         self._vector_bytes.clear()
         return self.vectors
 
@@ -119,20 +119,30 @@ class SensorEmulatorNode(Node):
         try:
             t_s = header_stamp_s(data)
         except CdrError:
-            t_s = math.inf  # cannot peek: deserialize and let the emulator decide
+            t_s = math.inf  # cannot peek: decode and let the emulator decide
         if t_s < self.emulator.next_event_s() - EPS_S:
             self.odom_skipped += 1
         else:
-            t_s = self._on_odom(deserialize_message(data, self._odom_type))
+            t_s = self._on_odom(self._decode_odom(data))
         if self.lockstep_dt_s is not None:  # handled (read or skipped): acknowledge, with the next step needed
             dt = self.lockstep_dt_s
             nxt = next_step_k(self.emulator.next_event_s(), dt, step_index(t_s, dt), SENSOR_TOL_S)
             self.pub_ack.publish(ack_msg(t_s, nxt, dt, self.get_name()))
 
-    def _on_odom(self, msg: Any) -> float:
+    def _decode_odom(self, data: bytes) -> msgconv.OdomState:
+        """The odometry in ``data``: decoded by :mod:`sail_msgs_py.wire`, or by rclpy when the bytes use an
+        encapsulation that module does not read (another middleware's XCDR2)."""
+        try:
+            return wire.odometry_from_cdr(data)
+        except CdrError:
+            from rclpy.serialization import deserialize_message
+
+            return msgconv.odom_state_from_msg(deserialize_message(data, self._odom_type))
+
+    def _on_odom(self, odom: msgconv.OdomState) -> float:
         """Sample the emulator on one odometry message; returns its stamp, s."""
         v = self._read_vectors()
-        truth = truth_from_odometry(msgconv.odom_state_from_msg(msg), v["accel"], v["true_wind"], v["current"])
+        truth = truth_from_odometry(odom, v["accel"], v["true_wind"], v["current"])
         self.odom_used += 1
         reading = self.emulator.sample(truth)
         if reading is not None:

@@ -32,7 +32,7 @@ from typing import Any
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from sail_msgs_py import msgconv, topics
+from sail_msgs_py import msgconv, topics, wire
 from sail_msgs_py.lockstep import Barrier, ack_from_msg, step_time_s
 from sail_msgs_py.params import declare_params
 from sail_msgs_py.rosutil import spin_node
@@ -44,6 +44,9 @@ from sail_sim.nodes.sim_params import SPECS, environment_from_params, field_site
 from sail_sim.pacing import Pacer, tick_period_s
 from sail_sim.sensors.truth import published_truth
 from sail_sim.simulator import Simulator
+
+JOINTS = (topics.JOINT_RUDDER, topics.JOINT_SAIL)
+"""The joints of ``/sim/joint_states``, in order."""
 
 LOCKSTEP_RESEND_S = 2.0
 """Lock-step: wall seconds a phase may wait for acknowledgements before its messages are sent again."""
@@ -204,10 +207,8 @@ class SimNode(Node):
             self._on_phase(phase)
 
     def _publish_step(self) -> None:
-        from rosgraph_msgs.msg import Clock as ClockMsg
-
         assert self.barrier is not None
-        clock = ClockMsg(clock=msgconv.time_msg(step_time_s(self.barrier.k, self.sim.dt_s)))
+        clock = wire.clock_cdr(step_time_s(self.barrier.k, self.sim.dt_s))
         self.pub_clock.publish(clock)
         self.pub_step.publish(clock)
 
@@ -273,30 +274,23 @@ class SimNode(Node):
         self.pub_stopped.publish(msgconv.stopped_msg(self.sim.t_s, self.stop_reason))
 
     def _publish_clock(self) -> None:
-        from rosgraph_msgs.msg import Clock as ClockMsg
-
-        self.pub_clock.publish(ClockMsg(clock=msgconv.time_msg(self.sim.t_s)))
+        self.pub_clock.publish(wire.clock_cdr(self.sim.t_s))
         self._next_clock_s = self.sim.t_s + float(self.values["clock_period_s"])
 
     def _publish_truth(self, t_s: float | None = None) -> None:
         """The ground truth now, stamped ``t_s`` (default: the simulator's clock) with
         :func:`sail_sim.sensors.truth.published_truth`, the in-process engine's builder too; the vectors go
         first and the odometry last, so that a node handling ``/sim/odom`` at t already has the wind,
-        current and acceleration of t."""
-        from sensor_msgs.msg import JointState
-
+        current and acceleration of t. They go out as CDR bytes written by :mod:`sail_msgs_py.wire`
+        (building rclpy messages cost most of this node's time at 50x real time)."""
         o = self.sim.outputs()
         truth = published_truth(o, 0, o.t_s if t_s is None else t_s)
         t = truth.odom.t_s
-        self.pub_accel.publish(msgconv.accel_msg(t, *truth.accel_flu_mps2))
-        self.pub_wind.publish(msgconv.vector3_stamped_msg(t, *truth.true_wind_enu_mps))
-        self.pub_current.publish(msgconv.vector3_stamped_msg(t, *truth.current_enu_mps))
-        js = JointState()
-        js.header.stamp = msgconv.time_msg(t)
-        js.name = [topics.JOINT_RUDDER, topics.JOINT_SAIL]
-        js.position = [float(o.rudder_rad[0]), float(o.sail_rad[0])]
-        self.pub_joints.publish(js)
-        self.pub_odom.publish(msgconv.odom_msg(truth.odom))
+        self.pub_accel.publish(wire.accel_stamped_cdr(t, *truth.accel_flu_mps2))
+        self.pub_wind.publish(wire.vector3_stamped_cdr(t, *truth.true_wind_enu_mps))
+        self.pub_current.publish(wire.vector3_stamped_cdr(t, *truth.current_enu_mps))
+        self.pub_joints.publish(wire.joint_state_cdr(t, JOINTS, (float(o.rudder_rad[0]), float(o.sail_rad[0]))))
+        self.pub_odom.publish(wire.odometry_cdr(truth.odom))
         self._next_pub_s = o.t_s + float(self.values["publish_period_s"])
 
     def close(self) -> None:
