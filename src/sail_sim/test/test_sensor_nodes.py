@@ -116,3 +116,40 @@ def test_gps_node_gives_the_fixes_of_its_core_while_skipping_odometry(node_procs
     assert [r.lon_deg for r in got] == pytest.approx([r.lon_deg for r in expected], abs=1e-9)
     assert [r.sog_mps for r in got] == pytest.approx([r.sog_mps for r in expected], abs=1e-9)
     assert [r.cog_enu_rad for r in got] == pytest.approx([r.cog_enu_rad for r in expected], abs=1e-9)
+
+
+def test_in_lockstep_a_reading_waits_for_the_wind_of_its_own_stamp(node_procs: ProcessGroup) -> None:
+    """DDS does not order messages across topics. Here every odometry comes *before* the true wind of its
+    stamp (one timer tick later), and the wind flips side at every stamp: in lock-step each reading must use
+    the wind of its own stamp."""
+    vane = node_procs.start_python("vane", "sail_sim.nodes.wind_vane_node", [
+        "--ros-args", "-p", "seed:=7", "-p", "angle_sigma_rad:=0.0", "-p", "speed_sigma_mps:=0.0",
+        "-p", "rate_hz:=5.0", "-p", "lockstep:=true", "-p", "lockstep_dt_s:=0.1"])
+    vane.wait_for_log(READY_PATTERN, 30)
+
+    def east_wind(k: int) -> float:  # from the west on even steps, from the east on odd ones
+        return 5.0 if k % 2 == 0 else -5.0
+
+    with ros_session([]):
+        probe = Probe("vane_probe")
+        pub_odom = probe.publisher(topics.SIM_ODOM)
+        pub_wind = probe.publisher(topics.SIM_TRUE_WIND)
+        winds = probe.collect(topics.WIND_APPARENT)
+        k = [0]
+
+        def tick() -> None:
+            if k[0] > 0:  # the wind of the previous odometry, one tick after it
+                t_prev = k[0] * 0.1
+                pub_wind.publish(msgconv.vector3_stamped_msg(t_prev, east_wind(k[0]), 0.0))
+            k[0] += 1
+            pub_odom.publish(odom(k[0] * 0.1, 0.0, 0.0, math.pi / 2, 0.0))  # heading north, at rest
+
+        probe.node.create_timer(0.05, tick)
+        ok = probe.spin_until(lambda: len(winds) >= 6, timeout_s=30)
+        probe.close()
+    assert ok, f"winds {len(winds)}"
+    for m in winds:
+        step = round(msgconv.stamp_to_s(m.header.stamp) / 0.1)
+        w = msgconv.wind_reading_from_msg(m)
+        # heading north at rest: a wind blowing east (from the west) comes over port (awa > 0), and vice versa
+        assert (w.awa_rad > 0) == (east_wind(step) > 0), (step, w.awa_rad)

@@ -15,6 +15,7 @@ is connected and unpauses the simulator.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -33,6 +34,8 @@ from sail_msgs_py.rosutil import Probe
 from sail_pilot.modes import Mode
 
 TRAJECTORY_PERIOD_S = 1.0
+WINDS_KEPT = 16
+"""True winds kept by stamp (the latest): enough for a row's odometry to find its own."""
 
 
 @dataclass(frozen=True)
@@ -86,7 +89,10 @@ class GraphMonitor:
         sub(topics.PILOT_STATUS, self._on_status)
         # ground truth arrives serialized and is deserialized once per trajectory row (1 s), not at 10 Hz
         self._wind_bytes: bytes | None = None
-        sub(topics.SIM_TRUE_WIND, lambda data: setattr(self, "_wind_bytes", data), raw=True)
+        self._winds: dict[float, bytes] = {}
+        """The last true winds by stamp, s: a row pairs its odometry with the wind of the same stamp (DDS does
+        not order messages across topics)."""
+        sub(topics.SIM_TRUE_WIND, self._on_wind_bytes, raw=True)
         sub(topics.SIM_ODOM, self._on_odom_bytes, raw=True)
         self.stop_reason: str | None = None
         """sim_node's ``/sim/stopped``: why the simulation stopped before the mission's end (None: it did not)."""
@@ -114,8 +120,20 @@ class GraphMonitor:
             pass  # bytes it cannot peek into: decode them all
         self._deserialize_row(data, self._wind_bytes, force=False)
 
+    def _on_wind_bytes(self, data: bytes) -> None:
+        self._wind_bytes = data
+        try:
+            self._winds[header_stamp_s(data)] = data
+        except CdrError:
+            return
+        while len(self._winds) > WINDS_KEPT:
+            del self._winds[min(self._winds)]
+
     def _deserialize_row(self, data: bytes, wind: bytes | None, force: bool = True) -> None:
-        """Decode the odometry (and the true wind of its step) with :mod:`sail_msgs_py.wire`."""
+        """Decode the odometry and the true wind of its stamp (else ``wind``, the latest when the odometry
+        came) with :mod:`sail_msgs_py.wire`."""
+        with contextlib.suppress(CdrError):
+            wind = self._winds.get(header_stamp_s(data), wind)
         if wind is not None:
             _, w = wire.vector3_from_cdr(wind)
             self.true_wind = (w[0], w[1])

@@ -10,14 +10,15 @@ publishes what comes out on the contract topic with the sensor-data QoS.
 Odometry arrives serialized: a sensor slower than the odometry decodes only
 the messages at which a reading is due (:mod:`sail_msgs_py.cdr` reads the
 stamp), and decodes them with :mod:`sail_msgs_py.wire` (the fields it uses, not
-a whole rclpy message); the truth vectors arrive serialized too and are decoded
-only when a reading uses them (the latest of each); the readings go out as the
-bytes their message builders write. Parameters: ``sensor_params.py``.
+a whole rclpy message); the truth vectors arrive serialized too, are paired
+with the odometry by stamp (DDS does not order messages across topics; in
+lock-step a reading waits for the vectors of its step) and are decoded only when
+a reading uses them; the IMU's readings go out as the bytes of
+:func:`sail_msgs_py.wire.imu_cdr`. Parameters: ``sensor_params.py``.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -85,8 +86,12 @@ class SensorEmulatorNode(Node):
         self.frame_id = str(values["frame_id"]) or kind.frame_id
         self.lockstep_dt_s = float(values["lockstep_dt_s"]) if bool(values["lockstep"]) else None
         self.vectors: dict[str, tuple[float, float]] = dict.fromkeys(TRUTH_VECTORS, (0.0, 0.0))
-        self._vector_bytes: dict[str, bytes] = {}
-        """The latest serialized vector of each truth topic read, deserialized only when a reading uses it."""
+        self._vector_bytes: dict[str, dict[float, bytes]] = {key: {} for key in kind.truth}
+        """The last serialized truth vectors of each topic, by stamp (s): a reading pairs the odometry of t with
+        the vectors of t (DDS does not order messages across topics); decoded only when a reading uses them."""
+        self._pending: bytes | None = None
+        """Lock-step: an odometry message a reading is due on, waiting for the vectors of its stamp."""
+        self.undecodable = 0
         self.pubs = [self.create_publisher(t.msg_class(), t.relative, t.qos.to_rclpy()) for t in kind.topics]
         self.published = 0
         self.odom_used = 0
@@ -102,46 +107,74 @@ class SensorEmulatorNode(Node):
             self.create_subscription(t.msg_class(), t.relative, self._vector_setter(key), t.qos.to_rclpy(), raw=True)
 
     def _vector_setter(self, key: str) -> Callable[[bytes], None]:
+        kept = self._vector_bytes[key]
+
         def keep(data: bytes) -> None:
-            self._vector_bytes[key] = data
+            try:
+                kept[header_stamp_s(data)] = data
+            except CdrError:
+                self._undecodable(key)
+                return
+            while len(kept) > VECTORS_KEPT:
+                del kept[min(kept)]
+            if self._pending is not None:
+                self._on_odom_bytes(self._pending)
         return keep
 
-    def _read_vectors(self) -> dict[str, tuple[float, float]]:
-        """The truth vectors now: the kept bytes decoded (once per kept message)."""
-        for key, data in self._vector_bytes.items():
-            _, v = wire.accel_from_cdr(data) if key == "accel" else wire.vector3_from_cdr(data)
+    def _read_vectors(self, t_s: float) -> dict[str, tuple[float, float]]:
+        """The truth vectors of stamp ``t_s`` (where one has not come: the latest one before it, if any)."""
+        for key, kept in self._vector_bytes.items():
+            data = kept.get(t_s)
+            if data is None:
+                before = [k for k in kept if k <= t_s]
+                if not before:
+                    continue
+                data = kept[max(before)]
+            try:
+                _, v = wire.accel_from_cdr(data) if key == "accel" else wire.vector3_from_cdr(data)
+            except CdrError:
+                self._undecodable(key)
+                continue
             self.vectors[key] = (v[0], v[1])
-        self._vector_bytes.clear()
         return self.vectors
 
     def _on_odom_bytes(self, data: bytes) -> None:
-        """Deserialize the odometry only when the emulator will use it (its stamp is read from the bytes)."""
+        """Decode the odometry only when the emulator will use it (its stamp is read from the bytes). In
+        lock-step, a reading waits until the truth vectors of its stamp are in (sim_node sends every vector
+        of every step, first, but DDS does not order topics), so that both engines see the same truth."""
         try:
             t_s = header_stamp_s(data)
         except CdrError:
-            t_s = math.inf  # cannot peek: decode and let the emulator decide
+            self._undecodable("odom")
+            return
         if t_s < self.emulator.next_event_s() - EPS_S:
             self.odom_skipped += 1
+        elif self.lockstep_dt_s is not None and any(t_s not in kept for kept in self._vector_bytes.values()):
+            self._pending = data  # handled when the last vector of t_s comes
+            return
         else:
-            t_s = self._on_odom(self._decode_odom(data))
+            self._pending = None
+            try:
+                odom = wire.odometry_from_cdr(data)
+            except CdrError:
+                self._undecodable("odom")
+                return
+            self._on_odom(odom)
         if self.lockstep_dt_s is not None:  # handled (read or skipped): acknowledge, with the next step needed
             dt = self.lockstep_dt_s
             nxt = next_step_k(self.emulator.next_event_s(), dt, step_index(t_s, dt), SENSOR_TOL_S)
             self.pub_ack.publish(ack_msg(t_s, nxt, dt, self.get_name()))
 
-    def _decode_odom(self, data: bytes) -> msgconv.OdomState:
-        """The odometry in ``data``: decoded by :mod:`sail_msgs_py.wire`, or by rclpy when the bytes use an
-        encapsulation that module does not read (another middleware's XCDR2)."""
-        try:
-            return wire.odometry_from_cdr(data)
-        except CdrError:
-            from rclpy.serialization import deserialize_message
-
-            return msgconv.odom_state_from_msg(deserialize_message(data, self._odom_type))
+    def _undecodable(self, what: str) -> None:
+        """Count a message that sail_msgs_py.wire cannot decode (another encapsulation); warn on the first."""
+        self.undecodable += 1
+        if self.undecodable == 1:
+            self.get_logger().warning(f"cannot decode a {what} message (not XCDR1 CDR); it and any like it are "
+                                      "skipped and counted")
 
     def _on_odom(self, odom: msgconv.OdomState) -> float:
         """Sample the emulator on one odometry message; returns its stamp, s."""
-        v = self._read_vectors()
+        v = self._read_vectors(odom.t_s)
         truth = truth_from_odometry(odom, v["accel"], v["true_wind"], v["current"])
         self.odom_used += 1
         reading = self.emulator.sample(truth)
@@ -153,7 +186,11 @@ class SensorEmulatorNode(Node):
 
     def close(self) -> None:
         print(f"{self.get_name()}: {self.published} readings published; {self.odom_used} odometry messages "
-              f"used, {self.odom_skipped} skipped (no reading due)", flush=True)
+              f"used, {self.odom_skipped} skipped (no reading due), {self.undecodable} undecodable", flush=True)
+
+
+VECTORS_KEPT = 16
+"""Serialized truth vectors kept per topic (the latest stamps): enough for an odometry to find its own."""
 
 
 def run_kind(key: str, args: list[str] | None = None) -> int:
