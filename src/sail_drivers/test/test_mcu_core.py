@@ -178,4 +178,5 @@ def test_mcu_without_any_device_keeps_running_and_reports_it(tmp_path: Path) -> 
                      McuOptions(time_scale=50.0, duration_s=20.0), log=log.append)
     assert mcu.run() == 0
     assert any("cannot open" in m for m in log)
-    assert mcu.sensors.stats()["compass_not_connected"] >= 30
+    runs = mcu.pilot.scheduler.task("compass").runs  # how many ran depends on the load, not the count per run
+    assert runs >= 1 and mcu.sensors.stats()["compass_not_connected"] == runs  # every poll found no device
