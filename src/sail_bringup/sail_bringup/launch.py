@@ -51,6 +51,10 @@ class NodeSpec:
     """A ROS node (gets ``--ros-args`` and a parameter file); False for a plain process (the virtual MCU)."""
     ready_pattern: str = READY_PATTERN
     """Regex of the log line that says the process is ready."""
+    sim_time: bool = True
+    """The node reads the ROS clock (timers, stamps from ``now()``): it gets the launch's ``use_sim_time``.
+    False for a node that never reads it (the sensor emulators stamp from the odometry they get), which then
+    runs without sim time and so without a ``/clock`` subscription (one reader fewer at every clock tick)."""
 
     def ros_args(self, params_file: Path) -> list[str]:
         if not self.ros:
@@ -96,7 +100,7 @@ class GraphLaunch:
             if not s.ros:
                 continue
             values = dict(s.params)
-            values["use_sim_time"] = self.use_sim_time
+            values["use_sim_time"] = self.use_sim_time and s.sim_time
             path = self.params_dir() / f"{s.name}.yaml"
             run = f"ros2 run {s.package} {s.executable or s.name}" if s.package else f"python -m {s.module}"
             path.write_text(params_yaml(s.name, values, header=[

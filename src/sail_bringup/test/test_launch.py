@@ -54,3 +54,18 @@ def test_readiness_timeout_and_duplicates(tmp_path: Path) -> None:
             g.wait_for_logs({"talker_a": "this never appears"}, timeout_s=1.0)
     with pytest.raises(BringupError, match="duplicate node names: talker_a"):
         GraphLaunch(tmp_path, [specs()[0], specs()[0]])
+
+
+def test_only_nodes_that_read_the_clock_get_sim_time(tmp_path: Path) -> None:
+    """The sensor emulators stamp from /sim/odom and read no clock: without use_sim_time they do not
+    subscribe to /clock (one reader fewer per tick); the simulator and the pilot nodes keep it."""
+    from sail_bringup.engine.world import build_world
+    from sail_bringup.graph.specs import SENSOR_NODES, graph_specs
+    from sail_bringup.mission import load_mission
+
+    specs = graph_specs(build_world(load_mission("default")), tmp_path, rtf=10.0)
+    files = GraphLaunch(tmp_path, specs).write_param_files()
+    sim_time = {name: yaml.safe_load(p.read_text())[name]["ros__parameters"]["use_sim_time"]
+                for name, p in files.items()}
+    assert {n for n, v in sim_time.items() if not v} == set(SENSOR_NODES.values())
+    assert sim_time["sim_node"] and sim_time["guidance_node"] and sim_time["heading_controller_node"]

@@ -4,7 +4,7 @@ With a microcontroller as the pilot (HIL) there is no guidance_node to report
 validations, so a referee applies the mission's waypoint rule to the emulated
 ``/gps/fix`` (the fixes the MCU is sent).
 
-It follows ``/clock`` (simulated time), ``/pilot/mode``, ``/pilot/status``
+It follows the simulated time (the stamps of ``/sim/odom``), ``/pilot/mode``, ``/pilot/status``
 (the pilot's events as guidance_node reports them: validations, tacks, jibes,
 modes, watchdog) and the ground truth ``/sim/odom`` + ``/sim/true_wind``
 (distance sailed, VMG, speed, tacks and jibes from the physics), and feeds
@@ -84,7 +84,8 @@ class GraphMonitor:
         self._next_row_s = 0.0
         node = self.probe.node
         sub = self._subscribe
-        sub(topics.CLOCK, lambda data: setattr(self, "sim_time_s", header_stamp_s(data)), raw=True)
+        # the simulated time comes from the odometry's stamps (published with every /clock tick), not from a
+        # /clock subscription: one reader fewer for sim_node to serve at every tick
         sub(topics.PILOT_MODE, lambda m: setattr(self, "mode", str(m.data)))
         sub(topics.PILOT_STATUS, self._on_status)
         # ground truth arrives serialized and is deserialized once per trajectory row (1 s), not at 10 Hz
@@ -110,14 +111,17 @@ class GraphMonitor:
         self.probe.node.create_subscription(topic.msg_class(), self.name(topic), cb, topic.qos.to_rclpy(), raw=raw)
 
     def _on_odom_bytes(self, data: bytes) -> None:
+        try:
+            stamp_s: float | None = header_stamp_s(data)
+        except CdrError:
+            stamp_s = None  # bytes it cannot peek into: decode them all (the time then comes from the message)
+        if stamp_s is not None:
+            self.sim_time_s = max(self.sim_time_s, stamp_s)
         if self.lockstep is not None:
             self._on_lockstep_odom(data)
             return
-        try:
-            if header_stamp_s(data) + 1e-9 < self._next_row_s:
-                return
-        except CdrError:
-            pass  # bytes it cannot peek into: decode them all
+        if stamp_s is not None and stamp_s + 1e-9 < self._next_row_s:
+            return
         self._deserialize_row(data, self._wind_bytes, force=False)
 
     def _on_wind_bytes(self, data: bytes) -> None:
@@ -205,6 +209,7 @@ class GraphMonitor:
                 self.status = kv
 
     def _on_odom(self, s: msgconv.OdomState, force: bool = False) -> None:
+        self.sim_time_s = max(self.sim_time_s, s.t_s)
         if s.t_s + 1e-9 < self._next_row_s and not force:
             return
         self._next_row_s = s.t_s + TRAJECTORY_PERIOD_S

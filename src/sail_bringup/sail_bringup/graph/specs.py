@@ -96,7 +96,7 @@ def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = Tru
         values.update(lock)
         if kind == "gps":
             values["origin_lat_deg"], values["origin_lon_deg"] = m.origin_lat_deg, m.origin_lon_deg
-        specs.append(_spec(node, values, namespace=namespace))
+        specs.append(_spec(node, values, namespace=namespace, sim_time=False))  # stamps from /sim/odom only
     if pilot_nodes:
         pv = pilot_values(world.pilot.config)
         polar = str(world.polar_path) if world.polar_path is not None else ""
