@@ -69,3 +69,21 @@ def test_only_nodes_that_read_the_clock_get_sim_time(tmp_path: Path) -> None:
                 for name, p in files.items()}
     assert {n for n, v in sim_time.items() if not v} == set(SENSOR_NODES.values())
     assert sim_time["sim_node"] and sim_time["guidance_node"] and sim_time["heading_controller_node"]
+
+
+@pytest.mark.parametrize("overrides, rtf, period_s", [
+    ((), 50.0, 0.5),  # GPS, vane, log at 1 Hz, IMU at 2 Hz, rows every 1 s: 0.5 s fits all
+    ((), 10.0, 0.1),  # up to 10x the truth stays at 10 Hz (a live view at real time sees smooth poses)
+    ((), 200.0, 0.5),  # the sensors' grids bound it, not the real-time factor
+    (("sensors.imu.rate_hz=10",), 50.0, 0.1),
+    (("sensors.imu.rate_hz=4", "sensors.gps.latency_s=0.25"), 50.0, 0.25),
+    (("sensors.imu.rate_hz=3",), 50.0, 0.1),  # 1/3 s is on no longer grid of the 0.05 s step: today's 0.1 s
+])
+def test_free_running_truth_period_fits_every_readers_grid(overrides: tuple[str, ...], rtf: float,
+                                                           period_s: float) -> None:
+    from sail_bringup.engine.world import build_world
+    from sail_bringup.graph.specs import truth_period_s
+    from sail_bringup.mission import load_mission
+
+    world = build_world(load_mission("default", overrides=overrides))
+    assert truth_period_s(world, rtf) == pytest.approx(period_s, abs=1e-12)

@@ -45,6 +45,38 @@ def _sensor_values(cfg: Any, kind: str) -> dict[str, Any]:
     return out
 
 
+TRUTH_PERIOD_S = 0.1
+"""sim_node's ground-truth period at low real-time factors (its parameter's default), simulated s."""
+TRUTH_PER_WALL_S = 100.0
+"""Free-running: at most this many truth messages per wall second once the sensors allow a longer period."""
+
+
+def truth_period_s(world: World, rtf: float, row_period_s: float = 1.0) -> float:
+    """The simulated time between ground-truth messages in a free-running graph.
+
+    Every truth message goes to six readers (the four emulators, the monitor, the recorder): at 50x real
+    time, 10 Hz of truth is 500 messages a second each, most of the graph's CPU. The emulators only sample
+    on their own grids (``k / rate_hz`` from t = 0, a GPS fix released ``latency_s`` later) and the monitor
+    takes a trajectory row every ``row_period_s``: any period that divides all of these, on the physics
+    step, gives every reader the very instants it uses. So the period is the longest such one up to
+    ``max(TRUTH_PERIOD_S, rtf / TRUTH_PER_WALL_S)`` (0.1 s up to 10x, 0.5 s at 50x: a live view still
+    gets 100 poses a wall second), and :data:`TRUTH_PERIOD_S` when none longer fits.
+    """
+    dt = float(world.sim.dt_s)
+    cfg = world.sensors.config
+    grids = [1.0 / float(getattr(cfg, k).rate_hz) for k in SENSOR_NODES] + [row_period_s]
+    if cfg.gps.latency_s > 0.0:
+        grids.append(float(cfg.gps.latency_s))
+    cap = max(TRUTH_PERIOD_S, rtf / TRUTH_PER_WALL_S)
+    for n in range(int(cap / dt + 1e-9), 0, -1):
+        period = n * dt
+        if period <= TRUTH_PERIOD_S + 1e-9:
+            break
+        if all(abs(g / period - round(g / period)) < 1e-9 for g in grids):
+            return period
+    return TRUTH_PERIOD_S
+
+
 def _spec(name: str, values: dict[str, Any], **kw: Any) -> NodeSpec:
     info = NODES[name]
     checked = validate(info.specs(), values, where=name)  # a bad value fails here, before anything starts
@@ -81,6 +113,7 @@ def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = Tru
         "origin_lat_deg": float(m.origin_lat_deg), "origin_lon_deg": float(m.origin_lon_deg),
         "geo_model": m.geo_model, "field_duration_s": float(m.duration_s),
         "track_enu_m": [float(x) for p in m.field_site().track_enu_m for x in p],
+        "publish_period_s": truth_period_s(world, rtf),  # lock-step publishes every step anyone needs instead
     }
     dt = float(world.sim.dt_s)
     lock: dict[str, Any] = {}
