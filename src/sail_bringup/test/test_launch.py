@@ -87,3 +87,19 @@ def test_free_running_truth_period_fits_every_readers_grid(overrides: tuple[str,
 
     world = build_world(load_mission("default", overrides=overrides))
     assert truth_period_s(world, rtf) == pytest.approx(period_s, abs=1e-12)
+
+
+@pytest.mark.parametrize("overrides, rtf, period_s", [
+    ((), 50.0, 0.25),  # compass 0.5 s, rudder and GPS 1 s, wind and log 5 s, course 60 s
+    ((), 20.0, 0.1),
+    (("pilot.periods.compass_s=0.3",), 50.0, 0.1),  # 0.15 fits 0.3 but not the 1 s rudder task
+    (("pilot.periods.compass_s=1.0",), 200.0, 0.25),  # never longer than CLOCK_PERIOD_MAX_S
+])
+def test_free_running_clock_period_fits_the_pilot_task_grid(overrides: tuple[str, ...], rtf: float,
+                                                            period_s: float) -> None:
+    from sail_bringup.engine.world import build_world
+    from sail_bringup.graph.specs import clock_period_s
+    from sail_bringup.mission import load_mission
+
+    world = build_world(load_mission("default", overrides=overrides))
+    assert clock_period_s(world, rtf) == pytest.approx(period_s, abs=1e-12)

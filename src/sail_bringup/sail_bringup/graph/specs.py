@@ -46,9 +46,25 @@ def _sensor_values(cfg: Any, kind: str) -> dict[str, Any]:
 
 
 TRUTH_PERIOD_S = 0.1
-"""sim_node's ground-truth period at low real-time factors (its parameter's default), simulated s."""
+"""sim_node's ground-truth and /clock period at low real-time factors (its parameters' defaults), simulated s."""
 TRUTH_PER_WALL_S = 100.0
-"""Free-running: at most this many truth messages per wall second once the sensors allow a longer period."""
+"""Free-running: at most this many truth messages per wall second once the readers' grids allow it."""
+CLOCK_PER_WALL_S = 200.0
+"""Free-running: at most this many /clock messages per wall second once the pilot's task grid allows it."""
+CLOCK_PERIOD_MAX_S = 0.25
+"""The longest /clock period, simulated s: a pilot task runs up to one clock period after it is due."""
+
+
+def _common_period_s(grids: list[float], dt_s: float, cap_s: float) -> float:
+    """The longest multiple of ``dt_s`` up to ``cap_s`` that divides every one of ``grids`` (s), else
+    :data:`TRUTH_PERIOD_S`."""
+    for n in range(int(cap_s / dt_s + 1e-9), 0, -1):
+        period = n * dt_s
+        if period <= TRUTH_PERIOD_S + 1e-9:
+            break
+        if all(abs(g / period - round(g / period)) < 1e-9 for g in grids):
+            return period
+    return TRUTH_PERIOD_S
 
 
 def truth_period_s(world: World, rtf: float, row_period_s: float = 1.0) -> float:
@@ -62,19 +78,27 @@ def truth_period_s(world: World, rtf: float, row_period_s: float = 1.0) -> float
     ``max(TRUTH_PERIOD_S, rtf / TRUTH_PER_WALL_S)`` (0.1 s up to 10x, 0.5 s at 50x: a live view still
     gets 100 poses a wall second), and :data:`TRUTH_PERIOD_S` when none longer fits.
     """
-    dt = float(world.sim.dt_s)
     cfg = world.sensors.config
     grids = [1.0 / float(getattr(cfg, k).rate_hz) for k in SENSOR_NODES] + [row_period_s]
     if cfg.gps.latency_s > 0.0:
         grids.append(float(cfg.gps.latency_s))
-    cap = max(TRUTH_PERIOD_S, rtf / TRUTH_PER_WALL_S)
-    for n in range(int(cap / dt + 1e-9), 0, -1):
-        period = n * dt
-        if period <= TRUTH_PERIOD_S + 1e-9:
-            break
-        if all(abs(g / period - round(g / period)) < 1e-9 for g in grids):
-            return period
-    return TRUTH_PERIOD_S
+    return _common_period_s(grids, float(world.sim.dt_s), max(TRUTH_PERIOD_S, rtf / TRUTH_PER_WALL_S))
+
+
+def clock_period_s(world: World, rtf: float) -> float:
+    """The simulated time between ``/clock`` messages in a free-running graph: the pilot nodes' time
+    resolution (a task due at t runs at the first clock tick at or after t + ``input_delay_s``).
+
+    Each tick wakes every node on simulated time twice (the clock, then its task timer): at 50x, 10 Hz of
+    clock is 500 wake-ups a second in each. The period is the longest one on the physics step that divides
+    every pilot task period, up to ``max(TRUTH_PERIOD_S, min(CLOCK_PERIOD_MAX_S, rtf / CLOCK_PER_WALL_S))``
+    (0.1 s up to 20x, 0.25 s from 50x on the default mission's 0.5 s compass task). A task then runs one
+    clock period after it is due (0.25 s instead of 0.1 s: the price of the speed). Lock-step has no such
+    trade: there the pilot runs at its exact instants.
+    """
+    grids = list(world.pilot.config.periods.as_dict().values())
+    cap = max(TRUTH_PERIOD_S, min(CLOCK_PERIOD_MAX_S, rtf / CLOCK_PER_WALL_S))
+    return _common_period_s(grids, float(world.sim.dt_s), cap)
 
 
 def _spec(name: str, values: dict[str, Any], **kw: Any) -> NodeSpec:
@@ -113,7 +137,8 @@ def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = Tru
         "origin_lat_deg": float(m.origin_lat_deg), "origin_lon_deg": float(m.origin_lon_deg),
         "geo_model": m.geo_model, "field_duration_s": float(m.duration_s),
         "track_enu_m": [float(x) for p in m.field_site().track_enu_m for x in p],
-        "publish_period_s": truth_period_s(world, rtf),  # lock-step publishes every step anyone needs instead
+        # free-running message rates (lock-step publishes every step that a node needs instead)
+        "publish_period_s": truth_period_s(world, rtf), "clock_period_s": clock_period_s(world, rtf),
     }
     dt = float(world.sim.dt_s)
     lock: dict[str, Any] = {}
