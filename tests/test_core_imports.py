@@ -97,6 +97,8 @@ CORE_MODULES = [
     "sail_pilot.wind_estimator",
     "sail_pilot.heading_controller",
     "sail_pilot.sail_controller",
+    "sail_pilot.sail_set",
+    "sail_pilot.reef",
     "sail_pilot.guidance",
     "sail_pilot.guidance.base",
     "sail_pilot.guidance.alves",

@@ -69,3 +69,5 @@ sail_plan:
   spinnaker_asym: {value: 0.0, unit: "m2", source: "given: DIMS spinnaker_asym (the larger of the two spinnakers is flown)"}
   rig_span:       {value: 9.9548, unit: "m", source: "derived: rig span = 1.1 P (boom above the deck), P = sqrt(3.9 main) (L&E sec. 8)"}
   hoist_time:     {value: 15.0, unit: "s", source: "derived: 8 s + 0.15 s/m2 of spinnaker (crew hoist or drop, est.)"}
+  reef_min:       {value: 0.6, unit: "1", source: "derived: two slab reefs in the main and a partly furled headsail leave about 0.6 of the hoist (est.; the VPP picks the reef per cell, sail_sim.vpp.sail_sets)"}
+  reef_time:      {value: 12.3, unit: "s", source: "derived: 6 s + 0.3 s/m2 of main to take in (or shake out) the deepest reef (crew, est.)"}

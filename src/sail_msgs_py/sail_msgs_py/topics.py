@@ -158,6 +158,12 @@ SAIL_SET_UPWIND = 0
 """``/cmd/sail_set`` value: main and headsail (sail_sim.sailplan.SET_UPWIND)."""
 SAIL_SET_SPINNAKER = 1
 """``/cmd/sail_set`` value: main and spinnaker (sail_sim.sailplan.SET_SPINNAKER)."""
+CMD_REEF = Topic(
+    "/cmd/reef", "std_msgs/msg/Float32", RELIABLE_QOS,
+    "reef: fraction of full hoist in [0, 1] (1 = full sail; the boat saturates it to its sail_plan.reef_min "
+    "and reaches it as a ramp; a boat that cannot reef ignores it); pilot sail stage -> sim_node. Not on the "
+    "HIL wire",
+)
 VIZ_SCENE = Topic(
     "/viz/scene", "visualization_msgs/msg/MarkerArray", RELIABLE_QOS,
     "the scene in frame map: hull, boom and rudder at their actual angles, wind and current arrows, marks, "
@@ -177,7 +183,7 @@ ALL_TOPICS: tuple[Topic, ...] = (
 )
 """Every topic of the contract, in DESIGN order."""
 
-CONTROL_TOPICS: tuple[Topic, ...] = (CMD_SAIL_SET,)
+CONTROL_TOPICS: tuple[Topic, ...] = (CMD_SAIL_SET, CMD_REEF)
 """Typed control topics between the pilot stages and the simulator, beyond DESIGN's table (section 4)."""
 
 BY_NAME: dict[str, Topic] = {t.name: t for t in (*ALL_TOPICS, *CONTROL_TOPICS)}

@@ -83,6 +83,9 @@ class ActuatorPort(Protocol):
     def set_sail_set(self, sail_set: int) -> None:
         """Sail set: 0 main + headsail, 1 main + spinnaker (sail_msgs_py.topics.SAIL_SET_*)."""
 
+    def set_reef(self, reef: float) -> None:
+        """Reef: fraction of full hoist in [0, 1], 1 = full sail (sail_msgs_py.topics.CMD_REEF)."""
+
 
 @dataclass(frozen=True, slots=True)
 class PilotStatus:
@@ -241,6 +244,7 @@ class Pilot:
         self.actuators.set_rudder(self.heading.step(now_s, out.steer_yaw_enu_rad))
         self.actuators.set_sheet(self.sail.step(out.sail).sheet_rad)
         self.actuators.set_sail_set(self.sail.sail_set)
+        self.actuators.set_reef(self.sail.reef)
 
     def _run_log(self, now_s: float) -> None:
         self._log.append(self.status(now_s))

@@ -10,8 +10,9 @@ Files (DESIGN section 6), in a folder such as ``config/polars/<boat>/``:
   ``"sheet_rad", "heel_rad", "leeway_rad", "rudder_rad": [[..]], "converged": [[bool]],
   "vmg": [{"tws_mps", "upwind_twa_deg", "upwind_vmg_mps", "downwind_twa_deg",
   "downwind_vmg_mps"}, ...]}``, and from the VPP ``"vpp": {"sail_set": [["upwind" | "spinnaker",
-  ..]]}`` (the fastest sail set per cell; kept as :attr:`Polar.sail_sets`, written back by
-  :meth:`Polar.save`). Grids are indexed ``[i_tws][j_twa]``.
+  ..]], "reef": [[..]]}`` (the fastest sail set and reef factor per cell, 1 = full hoist; kept as
+  :attr:`Polar.sail_sets` and :attr:`Polar.reef`, written back by :meth:`Polar.save`).
+  Grids are indexed ``[i_tws][j_twa]``.
 
 :meth:`Polar.load` takes the folder (JSON preferred, else CSV), or either file.
 Lookups take (TWS m/s, TWA rad); the TWA sign is ignored (the polar is
@@ -72,6 +73,15 @@ def _sail_sets(doc: dict[str, Any], src: str) -> list[list[str]] | None:
     return sets
 
 
+def _reef(doc: dict[str, Any], src: str, shape: tuple[int, int]) -> np.ndarray | None:
+    """``vpp.reef`` of a polar document (None when absent); every cell a fraction in [0, 1] or null."""
+    vpp = doc.get("vpp")
+    reef = vpp.get("reef") if isinstance(vpp, dict) else None
+    if reef is None:
+        return None
+    return _grid("vpp.reef", src, reef, shape)
+
+
 class Polar:
     """Boat speed (and trim) over a (TWS, TWA) grid; see the module docstring."""
 
@@ -80,7 +90,7 @@ class Polar:
                  sheet_rad: Any = None, extra: dict[str, np.ndarray] | None = None,
                  vmg: Sequence[VmgRow] | None = None, boat: str = "", method: str = "",
                  model_version: str = "", source: str = "<memory>",
-                 sail_sets: Sequence[Sequence[str]] | None = None) -> None:
+                 sail_sets: Sequence[Sequence[str]] | None = None, reef: Any = None) -> None:
         self.source = source
         self.tws_mps = np.asarray(tws_mps, dtype=float)
         self.twa_rad = np.asarray(twa_rad, dtype=float)
@@ -112,6 +122,10 @@ class Polar:
             if len(rows) != n or any(len(r) != m for r in rows):
                 raise PolarError(f"{source}: vpp.sail_set must be {n} rows of {m} set names (tws x twa)")
             self.sail_sets = rows
+        self.reef: np.ndarray | None = None if reef is None else _grid("vpp.reef", source, reef, (n, m))
+        """The fastest reef factor per cell (fraction of full hoist, 1 = full sail); None: not in the file."""
+        if self.reef is not None and np.any(np.isfinite(self.reef) & ((self.reef < 0.0) | (self.reef > 1.0))):
+            raise PolarError(f"{source}: vpp.reef must hold fractions of full hoist in [0, 1]")
         self._vmg_tables: dict[str, tuple[np.ndarray, np.ndarray]] = {}
 
     # -- reading ----------------------------------------------------------------------------------
@@ -186,7 +200,7 @@ class Polar:
         return cls(d["tws_mps"], np.radians(np.asarray(d["twa_deg"], dtype=float)), d["boat_speed_mps"],
                    sheet_rad=d.get("sheet_rad"), extra=extra, vmg=vmg, boat=str(d.get("boat", "")),
                    method=str(d.get("method", "")), model_version=str(d.get("model_version", "")), source=src,
-                   sail_sets=_sail_sets(d, src))
+                   sail_sets=_sail_sets(d, src), reef=_reef(d, src, shape))
 
     # -- writing ----------------------------------------------------------------------------------
     def save(self, folder: str | Path) -> tuple[Path, Path]:
@@ -217,6 +231,8 @@ class Polar:
                        "downwind_vmg_mps": r.downwind_vmg_mps} for r in self.vmg]
         if self.sail_sets is not None:
             doc["vpp"] = {"sail_set": self.sail_sets}
+        if self.reef is not None:
+            doc.setdefault("vpp", {})["reef"] = cells(self.reef)
         (out / "polar.json").write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
         return out / "polar.csv", out / "polar.json"
 
@@ -254,6 +270,10 @@ class Polar:
     def sheet_rad(self, tws_mps: float, twa_rad: float) -> float:
         """Best sheet limit (rad) at (TWS, TWA); NaN when the file has no trim there."""
         return math.nan if self.sheet is None else self._interp(self.sheet, tws_mps, twa_rad)
+
+    def reef_fraction(self, tws_mps: float, twa_rad: float) -> float:
+        """The polar's reef factor at (TWS, TWA), bilinear (1 = full hoist; NaN when the file has none)."""
+        return math.nan if self.reef is None else self._interp(self.reef, tws_mps, twa_rad)
 
     def _vmg_from_grid(self) -> list[VmgRow]:
         rows = []

@@ -119,3 +119,12 @@ class SailSetDecider:
             self.current = want
             self._changed_s = t_s
         return self.current
+
+    def force(self, t_s: float, sail_set: int) -> int:
+        """Fly ``sail_set`` now whatever the dwell and the angle (the drop at the finish)."""
+        if sail_set not in (UPWIND, SPINNAKER):
+            raise ValueError(f"sail_set {sail_set!r}: allowed {UPWIND} (upwind) or {SPINNAKER} (spinnaker)")
+        if sail_set != self.current:
+            self.current = sail_set
+            self._changed_s = t_s
+        return self.current

@@ -13,6 +13,7 @@ steer heading (ENU yaw, rad)   ``/pilot/desired_heading``  guidance -> heading (
 rudder (rad, + to port)        ``/cmd/rudder``             heading -> physics
 sheet limit (rad)              ``/cmd/sail``               sail -> physics
 sail set (0 upwind, 1 spin.)   ``/cmd/sail_set``           sail -> physics (not on the HIL wire)
+reef (fraction of full hoist)  ``/cmd/reef``               sail -> physics (not on the HIL wire)
 =============================  ==========================  ==========================================
 
 The heading stage also reads the compass (yaw and yaw rate) and the GPS (the signed speed for gain
@@ -31,8 +32,9 @@ from sail_pilot.config import HeadingControllerConfig, SailControllerConfig
 from sail_pilot.heading_controller import HeadingController
 from sail_pilot.modes import SheetSource
 from sail_pilot.polar import Polar
+from sail_pilot.reef import FULL_HOIST, ReefDecider
 from sail_pilot.sail_controller import SailController, SheetCommand
-from sail_pilot.sail_set import UPWIND, SailSetDecider, SailSetSchedule
+from sail_pilot.sail_set import SPINNAKER, UPWIND, SailSetDecider, SailSetSchedule
 
 _SOURCES: tuple[SheetSource, ...] = tuple(SheetSource)
 
@@ -134,7 +136,11 @@ class SailStage:
     :class:`~sail_pilot.sail_controller.SailController`), and the sail set (:attr:`sail_set`, 0 upwind,
     1 spinnaker) from the polar's sail sets by :class:`~sail_pilot.sail_set.SailSetDecider` on the
     request's stamp and true wind (no polar, a polar without sail sets, or ``spinnaker`` off: always
-    upwind). A boat without a spinnaker ignores the set: the simulator drops the command."""
+    upwind), and the reef (:attr:`reef`, fraction of full hoist) from the polar's reef factors by
+    :class:`~sail_pilot.reef.ReefDecider` (no reef grid, or ``reef`` off: full hoist; full hoist too
+    while the spinnaker flies). Once the mission is done (the ``done`` sheet override) the spinnaker
+    comes down whatever the dwell. A boat without a spinnaker ignores the set, a boat that cannot
+    reef the reef: the simulator drops the command."""
 
     def __init__(self, config: SailControllerConfig | None = None, polar: Polar | None = None) -> None:
         self.controller = SailController(config, polar)
@@ -146,19 +152,34 @@ class SailStage:
         if cfg.spinnaker and polar is not None and polar.sail_sets is not None:
             self.sail_sets = SailSetDecider(SailSetSchedule.from_polar(polar), cfg.spinnaker_margin_rad,
                                             cfg.sail_set_dwell_s)
+        self.reef = FULL_HOIST
+        """The reef factor to sail with (fraction of full hoist, 1 = full sail; ``/cmd/reef``)."""
+        self.reefs: ReefDecider | None = None
+        if cfg.reef and polar is not None and polar.reef is not None:
+            self.reefs = ReefDecider(polar, cfg.reef_margin_mps, cfg.reef_dwell_s)
 
     @property
     def sheet_rad(self) -> float:
         return self.command.sheet_rad
 
     def step(self, req: SailRequest) -> SheetCommand:
-        """The sheet limit (rad, in [0, pi/2]) for one request; :attr:`sail_set` updated too."""
+        """The sheet limit (rad, in [0, pi/2]) for one request; :attr:`sail_set` and :attr:`reef` updated too."""
         if req.override_sheet_rad is not None:
             self.command = SheetCommand(req.override_sheet_rad, req.override_source or SheetSource.NONE)
         elif req.awa_rad is not None:
             self.command = self.controller.command(req.tws_mps, req.twa_rad, req.awa_rad, req.desired_twa_rad,
                                                    assist=req.assist)
-        if self.sail_sets is not None and req.stamp_s is not None and req.tws_mps is not None \
-                and req.twa_rad is not None:
+        if req.stamp_s is None:
+            return self.command
+        if req.override_source == SheetSource.DONE:  # finished: the spinnaker comes down, no more decisions
+            if self.sail_sets is not None:
+                self.sail_set = self.sail_sets.force(req.stamp_s, UPWIND)
+            return self.command
+        if req.tws_mps is None or req.twa_rad is None:
+            return self.command
+        if self.sail_sets is not None:
             self.sail_set = self.sail_sets.update(req.stamp_s, req.tws_mps, req.twa_rad)
+        if self.reefs is not None:
+            self.reef = (self.reefs.force(req.stamp_s, FULL_HOIST) if self.sail_set == SPINNAKER
+                         else self.reefs.update(req.stamp_s, req.tws_mps, req.twa_rad))
         return self.command

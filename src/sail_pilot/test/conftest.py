@@ -112,6 +112,9 @@ class ToyBoat:
     def set_sail_set(self, sail_set: int) -> None:
         self.sail_set = sail_set
 
+    def set_reef(self, reef: float) -> None:
+        self.reef = reef
+
 
 @dataclass
 class Run:

@@ -130,6 +130,9 @@ class _Pinned:
     def set_sail_set(self, sail_set: int) -> None:
         pass
 
+    def set_reef(self, reef: float) -> None:
+        pass
+
 
 def test_the_pilot_takes_over_a_pinned_boat_for_any_strategy_and_hands_back() -> None:
     from sail_pilot.pilot import Pilot

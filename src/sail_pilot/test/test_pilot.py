@@ -78,7 +78,7 @@ def test_layline_never_tacks_twice_within_its_interval_with_gusts_and_noise(toy)
 
 
 def test_task_periods_drive_the_sensor_reads(toy) -> None:
-    counts = {"gps": 0, "wind": 0, "compass": 0, "rudder": 0, "sheet": 0, "sail_set": 0}
+    counts = {"gps": 0, "wind": 0, "compass": 0, "rudder": 0, "sheet": 0, "sail_set": 0, "reef": 0}
     boat = toy.Boat(__import__("sail_pilot.waypoints").waypoints.Origin(43.0, 5.0), math.pi / 2, 5.0)
 
     class Counting:
@@ -103,6 +103,9 @@ def test_task_periods_drive_the_sensor_reads(toy) -> None:
         def set_sail_set(self, s):
             counts["sail_set"] += 1
 
+        def set_reef(self, r):
+            counts["reef"] += 1
+
     from sail_pilot.pilot import Pilot
     from sail_pilot.waypoints import Origin
 
@@ -111,7 +114,7 @@ def test_task_periods_drive_the_sensor_reads(toy) -> None:
     pilot = Pilot(cfg, UPWIND, Origin(43.0, 5.0), port, port)
     while (t := pilot.next_due_s()) <= 20.0:
         pilot.run_due(t)
-    assert counts == {"gps": 11, "wind": 6, "compass": 21, "rudder": 41, "sheet": 41, "sail_set": 41}
+    assert counts == {"gps": 11, "wind": 6, "compass": 21, "rudder": 41, "sheet": 41, "sail_set": 41, "reef": 41}
     assert len(pilot.drain_log()) == 5  # log every 5 s: 0, 5, 10, 15, 20
 
 
@@ -138,6 +141,9 @@ def test_no_sensors_yet_is_safe_and_a_task_cost_overrun_is_reported() -> None:
             pass
 
         def set_sail_set(self, s):
+            pass
+
+        def set_reef(self, r):
             pass
 
     port = Silent()

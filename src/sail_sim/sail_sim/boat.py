@@ -134,6 +134,11 @@ class SailPlanParams:
     """Effective span of the rig for induced drag, upright (m)."""
     hoist_time_s: float
     """Duration of a spinnaker hoist or drop: the spinnaker gives no drive while it lasts (s)."""
+    reef_min: float = 1.0
+    """Deepest reef: the smallest reef factor (fraction of full hoist; areas x reef^2, span and heeling
+    arm x reef; :mod:`sail_sim.sailplan`). 1 = the boat never reefs."""
+    reef_time_s: float = 20.0
+    """Time to reef from full hoist to ``reef_min`` (or to shake that reef out): reefing is a ramp (s)."""
 
     @property
     def has_spinnaker(self) -> bool:
@@ -269,6 +274,8 @@ OPTIONAL_SCHEMA: dict[str, dict[str, tuple[str, str, Spec]]] = {
         "spinnaker_asym": ("spinnaker_asym_m2", "area", _r(0.0, 1000.0, "m2")),
         "rig_span": ("rig_span_m", "length", _r(0.0, 60.0, "m", lo_open=True)),
         "hoist_time": ("hoist_time_s", "time", _r(0.0, 300.0, "s", lo_open=True)),
+        "reef_min": ("reef_min", "ratio", _r(0.5, 1.0, "")),
+        "reef_time": ("reef_time_s", "time", _r(0.0, 600.0, "s", lo_open=True)),
     },
     "crew": {
         "mass": ("mass_kg", "mass", _r(0.0, 5000.0, "kg")),

@@ -111,6 +111,10 @@ class Simulator:
         self._P = self.params.P.copy()  # own copy: the sail set changes it under way
         self._set_target = int(self._P[m.P_SET])
         self._set_done_s = -math.inf
+        self._reef_target = float(self._P[m.P_REEF])
+        sp = self.boat.sail_plan
+        self._reef_min = sp.reef_min if sp is not None else 1.0
+        self._reef_rate = (1.0 - sp.reef_min) / sp.reef_time_s if sp is not None else 0.0  # per second
         self.env = env if env is not None else Environment()
         self.n = n_boats
         self.dt_s = float(dt_s)
@@ -155,6 +159,7 @@ class Simulator:
         self._env_cache: tuple[int, np.ndarray, np.ndarray] | None = None
         self._P[m.P_SET] = float(self._set_target)
         self._set_done_s = -math.inf
+        self._P[m.P_REEF] = self._reef_target
 
     # --- sail set ------------------------------------------------------------------------------------------
     @property
@@ -184,6 +189,34 @@ class Simulator:
         self._set_target = int(sail_set)
         self._P[m.P_SET] = float(SET_MAIN_ONLY)
         self._set_done_s = self.t_s + sp.hoist_time_s
+        return True
+
+    # --- reef ----------------------------------------------------------------------------------------------
+    @property
+    def reef(self) -> float:
+        """The reef factor now (fraction of full hoist, 1 = full sail; ramps towards :attr:`reef_target`)."""
+        return float(self._P[m.P_REEF])
+
+    @property
+    def reef_target(self) -> float:
+        """The reef factor last commanded, within the boat's ``[sail_plan.reef_min, 1]``."""
+        return self._reef_target
+
+    def request_reef(self, reef: float) -> bool:
+        """Command a reef factor (fraction of full hoist in [0, 1]) for every boat of the batch.
+
+        It saturates to the boat's ``[sail_plan.reef_min, 1]`` and is reached as a ramp: the whole
+        range in ``sail_plan.reef_time`` (the crew takes a reef in or shakes it out). A boat without a
+        sail plan, or with ``reef_min`` = 1, ignores it; so does a repeat of the target. Returns
+        whether the target changed.
+        """
+        r = float(reef)
+        if not (math.isfinite(r) and 0.0 <= r <= 1.0):
+            raise SimulatorError(f"reef {reef!r} is out of range; allowed: a fraction of full hoist in [0, 1]")
+        r = min(max(r, self._reef_min), 1.0)
+        if self._reef_rate <= 0.0 or r == self._reef_target:
+            return False
+        self._reef_target = r
         return True
 
     def _env_now(self) -> tuple[np.ndarray, np.ndarray]:
@@ -243,6 +276,10 @@ class Simulator:
         self.t_s = self.t_s + self.dt_s
         if self.t_s >= self._set_done_s and self._P[m.P_SET] != self._set_target:
             self._P[m.P_SET] = float(self._set_target)
+        if self._P[m.P_REEF] != self._reef_target:  # reefing is a ramp at the boat's reef rate
+            d = self._reef_target - self._P[m.P_REEF]
+            stepr = self._reef_rate * self.dt_s
+            self._P[m.P_REEF] = self._reef_target if abs(d) <= stepr else self._P[m.P_REEF] + math.copysign(stepr, d)
 
     def _set_cmd(self, buf: np.ndarray, x: np.ndarray | float, name: str) -> None:
         if isinstance(x, float | int):

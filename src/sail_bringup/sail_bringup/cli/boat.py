@@ -8,7 +8,8 @@ a spinnaker area of 0 = none). Optional refinements, each replacing one rule:
 ``lwl``, ``bwl`` (m, waterline length and beam), ``canoe_draft`` (m), ``cp``
 (prismatic coefficient), ``lcb`` (fraction of LWL from the bow), ``keel_area``,
 ``rudder_area`` (m^2), ``rig_span`` (m, effective rig span), ``gm`` (m),
-``hoist_time`` (s, spinnaker hoist/drop), ``description``.
+``hoist_time`` (s, spinnaker hoist/drop), ``reef_min`` (deepest reef, fraction of full hoist; 1 = never
+reefs), ``reef_time`` (s, to take in the deepest reef), ``description``.
 
 Every derived value is written as ``{value, unit, source}`` with the rule named.
 Bad input (missing, negative or unknown field, a hull outside the DSYHS regression

@@ -122,12 +122,15 @@ class _Run:
             self.pilot_log.close()
 
     def _loop(self, n_steps: int, bar: Any) -> None:
+        import numpy as np
+
         from sail_msgs_py.msgconv import quantize_s, through_wire
         from sail_sim.divergence import DivergenceGuard
         from sail_sim.sensors.truth import truth_from_sim_outputs
 
         w, opts = self.w, self.opts
         sim, suite, pilot, port, latch = w.sim, w.sensors, w.pilot, w.port, w.latch
+        reef_sent = sim.reef_target
         guard = DivergenceGuard(sim)
         dt = sim.dt_s
         traj_every = max(1, round(opts.trajectory_period_s / dt))
@@ -155,6 +158,9 @@ class _Run:
                 break
             if latch.sail_set != sim.sail_set_target:  # as sim_node on /cmd/sail_set (no spinnaker: ignored)
                 sim.request_sail_set(latch.sail_set)
+            if latch.reef != reef_sent:  # as sim_node on /cmd/reef (saturated by the boat; no reefing: ignored)
+                reef_sent = latch.reef
+                sim.request_reef(float(np.float32(reef_sent)))  # the value a Float32 carries
             sim.step(latch.rudder_rad, latch.sheet_rad)
             guard.check()  # a diverging integration stops the run (DivergenceError, exit code 2)
             if bar is not None and k - self._bar_k >= PROGRESS_EVERY_STEPS:

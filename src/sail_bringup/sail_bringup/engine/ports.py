@@ -51,12 +51,13 @@ class ReadingsPort:
 class CommandLatch:
     """Implements :class:`sail_pilot.pilot.ActuatorPort`: the last commands, rad."""
 
-    __slots__ = ("rudder_rad", "sail_set", "sheet_rad")
+    __slots__ = ("reef", "rudder_rad", "sail_set", "sheet_rad")
 
-    def __init__(self, rudder_rad: float = 0.0, sheet_rad: float = 0.0, sail_set: int = 0) -> None:
+    def __init__(self, rudder_rad: float = 0.0, sheet_rad: float = 0.0, sail_set: int = 0, reef: float = 1.0) -> None:
         self.rudder_rad = rudder_rad
         self.sheet_rad = sheet_rad
         self.sail_set = sail_set
+        self.reef = reef
 
     def set_rudder(self, rudder_rad: float) -> None:
         """Rudder angle, rad, positive turns to port."""
@@ -69,3 +70,7 @@ class CommandLatch:
     def set_sail_set(self, sail_set: int) -> None:
         """Sail set: 0 main + headsail, 1 main + spinnaker (``/cmd/sail_set``)."""
         self.sail_set = int(sail_set)
+
+    def set_reef(self, reef: float) -> None:
+        """Reef: fraction of full hoist, 1 = full sail (``/cmd/reef``)."""
+        self.reef = float(reef)

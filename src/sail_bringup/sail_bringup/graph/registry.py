@@ -60,7 +60,7 @@ NODES: dict[str, NodeInfo] = {n.name: n for n in (
     NodeInfo("sim_node", "sail_sim", "sail_sim.nodes.sim_node", "sail_sim.nodes.sim_params:SPECS",
              "physics and environment: /clock, /sim/odom, /sim/true_wind, /sim/current, /sim/accel, /sim/joint_states, "
              "/sim/stopped",
-             "sim", "physics", (T.CMD_RUDDER, T.CMD_SAIL, T.CMD_SAIL_SET),
+             "sim", "physics", (T.CMD_RUDDER, T.CMD_SAIL, T.CMD_SAIL_SET, T.CMD_REEF),
              (T.CLOCK, T.SIM_ODOM, T.SIM_TRUE_WIND, T.SIM_CURRENT, T.SIM_ACCEL, T.SIM_JOINT_STATES, T.SIM_STOPPED), 3),
     NodeInfo("gps_node", "sail_sim", "sail_sim.nodes.gps_node", "sail_sim.nodes.sensor_params:gps_specs",
              "GPS emulator: /gps/fix and /gps/vel from the simulator's ground truth", "sensor", "gps",
@@ -80,8 +80,8 @@ NODES: dict[str, NodeInfo] = {n.name: n for n in (
              (T.PILOT_DESIRED_HEADING, T.PILOT_SAIL_REQUEST, T.PILOT_MODE, T.PILOT_STATUS), 1),
     NodeInfo("sail_controller_node", "sail_pilot", "sail_pilot.nodes.sail_controller_node",
              "sail_pilot.nodes.sail_controller_node:SPECS",
-             "sail stage: /pilot/sail_request -> /cmd/sail, /cmd/sail_set", "pilot",
-             "sail", (T.PILOT_SAIL_REQUEST,), (T.CMD_SAIL, T.CMD_SAIL_SET), 1),
+             "sail stage: /pilot/sail_request -> /cmd/sail, /cmd/sail_set, /cmd/reef", "pilot",
+             "sail", (T.PILOT_SAIL_REQUEST,), (T.CMD_SAIL, T.CMD_SAIL_SET, T.CMD_REEF), 1),
     NodeInfo("heading_controller_node", "sail_pilot", "sail_pilot.nodes.heading_controller_node",
              "sail_pilot.nodes.heading_controller_node:SPECS", "heading stage (PID): /pilot/desired_heading -> "
              "/cmd/rudder", "pilot", "heading", (T.PILOT_DESIRED_HEADING, T.IMU_DATA, *GPS), (T.CMD_RUDDER,), 1),

@@ -16,8 +16,9 @@ request/response on the pilot's own thread.
 :class:`SerialActuators` implements :class:`sail_pilot.pilot.ActuatorPort`: ``set_rudder`` writes
 ``$AGRSA`` (positive to starboard: negated) and ``set_sheet`` ``$AGXDR,A,<deg>,D,SAIL`` on the GPS
 UART; ``set_desired_heading`` sends the pilot's intent as ``$AGHSC,<deg>,T,,M``. ``set_sail_set`` keeps the
-sail stage's set (:attr:`SerialActuators.sail_set`) and counts its changes: the HIL wire carries two commands
-(rudder and sheet), so a simulated boat behind the bridge sails on its upwind set. No rclpy import.
+sail stage's set (:attr:`SerialActuators.sail_set`) and ``set_reef`` its reef (:attr:`SerialActuators.reef`),
+and count their changes: the HIL wire carries two commands (rudder and sheet), so a simulated boat behind the
+bridge sails on its upwind set at full hoist. No rclpy import.
 """
 
 from __future__ import annotations
@@ -143,6 +144,7 @@ class SerialActuators:
         self.sheet_rad = 0.0
         self.desired_yaw_rad: float | None = None
         self.sail_set = 0
+        self.reef = 1.0
         self.written: Counter[str] = Counter()
 
     def set_rudder(self, rudder_rad: float) -> None:
@@ -166,6 +168,12 @@ class SerialActuators:
         if int(sail_set) != self.sail_set:
             self.sail_set = int(sail_set)
             self.written["sail_set_kept"] += 1
+
+    def set_reef(self, reef: float) -> None:
+        """The sail stage's reef (fraction of full hoist): kept, not sent (no reef sentence on the wire)."""
+        if math.isfinite(reef) and float(reef) != self.reef:
+            self.reef = float(reef)
+            self.written["reef_kept"] += 1
 
     def set_desired_heading(self, yaw_enu_rad: float) -> None:
         """The heading the pilot steers for (ENU yaw, rad), sent as ``$--HSC,<deg>,T,,M`` when it changed

@@ -6,8 +6,9 @@ limit on ``/cmd/sail`` (rad, in [0, pi/2]): the request's sheet override
 request's (TWS, TWA) or the fallback law on its apparent wind angle, with the
 bear-away assist when the request allows it. When the stage's sail set (the
 polar's spinnaker hoist/drop with hysteresis, :mod:`sail_pilot.sail_set`)
-changes, it is published on ``/cmd/sail_set`` (std_msgs/UInt8) first. The node reads no sensor and
-estimates no wind: guidance does, once.
+changes, it is published on ``/cmd/sail_set`` (std_msgs/UInt8) first, and so is the stage's reef
+(the polar's reef factor with hysteresis, :mod:`sail_pilot.reef`) on ``/cmd/reef`` (std_msgs/Float32,
+fraction of full hoist). The node reads no sensor and estimates no wind: guidance does, once.
 """
 
 from __future__ import annotations
@@ -49,6 +50,9 @@ class SailControllerNode(Node):
         ss = topics.CMD_SAIL_SET
         self.pub_set = self.create_publisher(ss.msg_class(), ss.relative, ss.qos.to_rclpy())
         self.sail_set_sent = topics.SAIL_SET_UPWIND  # the simulator starts on the upwind set
+        rf = topics.CMD_REEF
+        self.pub_reef = self.create_publisher(rf.msg_class(), rf.relative, rf.qos.to_rclpy())
+        self.reef_sent = 1.0  # and at full hoist
         self.lockstep: LockstepHost | None = None
         if bool(v["lockstep"]):  # no task of its own: a copy of guidance's rudder schedule counts the requests due
             self.rudder_runs = TaskScheduler(0.0)
@@ -73,6 +77,9 @@ class SailControllerNode(Node):
         if self.stage.sail_set != self.sail_set_sent:  # a change only (reliable, before the lock-step ack)
             self.sail_set_sent = self.stage.sail_set
             self.pub_set.publish(ss_msg(self.sail_set_sent))
+        if self.stage.reef != self.reef_sent:
+            self.reef_sent = self.stage.reef
+            self.pub_reef.publish(reef_msg(self.reef_sent))
         self.pub.publish(float_msg(sheet_rad))
         if self.lockstep is not None:
             self.lockstep.poke()
@@ -85,6 +92,13 @@ def ss_msg(sail_set: int) -> Any:
     """A ``/cmd/sail_set`` message."""
     msg = topics.CMD_SAIL_SET.msg_class()()
     msg.data = int(sail_set)
+    return msg
+
+
+def reef_msg(reef: float) -> Any:
+    """A ``/cmd/reef`` message (fraction of full hoist)."""
+    msg = topics.CMD_REEF.msg_class()()
+    msg.data = float(reef)
     return msg
 
 

@@ -10,7 +10,9 @@ Optional refinements (:data:`OPTIONAL_KEYS`), each replacing one rule of
 ``canoe_draft`` (m), ``cp`` (prismatic coefficient), ``lcb`` (centre of buoyancy,
 fraction of LWL from the bow), ``keel_area``, ``rudder_area`` (m^2, lateral
 planform), ``rig_span`` (m, effective span of the rig), ``gm`` (m, metacentric
-height), ``hoist_time`` (s, spinnaker hoist or drop), ``description`` (text).
+height), ``hoist_time`` (s, spinnaker hoist or drop), ``reef_min`` (the deepest reef, fraction
+of full hoist; 1 = the boat never reefs), ``reef_time`` (s, from full hoist to ``reef_min``),
+``description`` (text).
 
 Every error names the file, the dotted field, its value and what is allowed
 (``file: dotted.path: value: what is allowed``), and is a
@@ -60,6 +62,8 @@ OPTIONAL_KEYS: dict[str, tuple[str, float, bool, float]] = {
     "rig_span": ("m", 0.3, True, 60.0),
     "gm": ("m", 0.01, True, 10.0),
     "hoist_time": ("s", 1.0, True, 120.0),
+    "reef_min": ("1", 0.5, True, 1.0),
+    "reef_time": ("s", 1.0, True, 600.0),
 }
 """Optional refinements: SI unit and accepted range."""
 MAY_BE_ABSENT = {"wetted_surface"}

@@ -38,6 +38,8 @@ BWL_BEAM = 0.84
 C_IT = 0.04
 P_MAIN = 3.9
 FREEBOARD_LOA = 0.09
+REEF_MIN = 0.6
+"""The deepest reef of a derived boat (fraction of full hoist), unless DIMS gives ``reef_min``."""
 
 V = dict[str, Any]
 
@@ -114,6 +116,11 @@ def derive_boat_dict(d: Dims, co: GenericCoefficients | None = None) -> dict[str
     spin_area = max(d.spinnaker, d.spinnaker_asym)
     _hoist, hoist_v = _pick(d, "hoist_time", 8.0 + 0.15 * spin_area, "s",
                            "8 s + 0.15 s/m2 of spinnaker (crew hoist or drop, est.)", 2)
+    _reef, reef_v = _pick(d, "reef_min", REEF_MIN, "1",
+                         "two slab reefs in the main and a partly furled headsail leave about 0.6 of the hoist "
+                         "(est.; the VPP picks the reef per cell, sail_sim.vpp.sail_sets)", 3)
+    _reef_t, reef_t_v = _pick(d, "reef_time", 6.0 + 0.3 * d.main, "s",
+                             "6 s + 0.3 s/m2 of main to take in (or shake out) the deepest reef (crew, est.)", 2)
     est = "derived: "
     return {
         "name": d.name,
@@ -194,5 +201,7 @@ def derive_boat_dict(d: Dims, co: GenericCoefficients | None = None) -> dict[str
                                  "given: DIMS spinnaker_asym (the larger of the two spinnakers is flown)"),
             "rig_span": rig_v,
             "hoist_time": hoist_v,
+            "reef_min": reef_v,
+            "reef_time": reef_t_v,
         },
     }

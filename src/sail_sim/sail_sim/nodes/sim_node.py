@@ -90,6 +90,8 @@ class SimNode(Node):
             self.create_subscription(t.msg_class(), t.relative, self._setter(attr), t.qos.to_rclpy())
         t = topics.CMD_SAIL_SET
         self.create_subscription(t.msg_class(), t.relative, self._on_sail_set, t.qos.to_rclpy())
+        t = topics.CMD_REEF
+        self.create_subscription(t.msg_class(), t.relative, self._on_reef, t.qos.to_rclpy())
         from std_srvs.srv import SetBool
 
         self.create_service(SetBool, topics.SIM_PAUSE_SERVICE.lstrip("/"), self._on_pause)
@@ -123,6 +125,16 @@ class SimNode(Node):
         if self.sim.request_sail_set(int(msg.data)):
             self.get_logger().info(f"sail set -> {int(msg.data)} (change takes "
                                    f"{self.boat.sail_plan.hoist_time_s if self.boat.sail_plan else 0:g} s)")
+
+    def _on_reef(self, msg: Any) -> None:
+        """A reef command (fraction of full hoist): saturated by the boat; out of [0, 1] is logged and dropped."""
+        r = float(msg.data)
+        if not (math.isfinite(r) and 0.0 <= r <= 1.0):
+            self.get_logger().warning(f"/cmd/reef {msg.data}: out of range; allowed: a fraction of full hoist "
+                                      "in [0, 1]")
+            return
+        if self.sim.request_reef(r):
+            self.get_logger().info(f"reef -> {self.sim.reef_target:.2f} (now {self.sim.reef:.2f})")
 
     @property
     def overruns(self) -> int:

@@ -1,15 +1,27 @@
-"""The spinnaker as a discrete state of the VPP: solve each sail set, keep the fastest per cell.
+"""Sail set and reef as the VPP's discrete trim states: solve each candidate, keep the fastest per cell.
 
 A boat with an ORC-style sail plan (:mod:`sail_sim.sailplan`) sails either main +
 headsail (``upwind``) or, when it has one, main + spinnaker (``spinnaker``). The
-polar of each set comes from the same method (equilibrium or simulation); every
-cell keeps the set with the larger converged speed, and ``info["sail_set"]``
-(a grid of set names, written to ``polar.json`` under ``vpp.sail_set``) says which
-set each cell used. A single-wing boat (no sail plan) has one set, ``main``.
+upwind set can also be reefed (the ORC "reef" depowering variable: areas x
+``reef^2``, span and heeling arm x ``reef``): the VPP tries the reef levels of
+:func:`reef_levels`, from full hoist (1) down to the boat file's
+``sail_plan.reef_min`` in steps of :data:`REEF_STEP` (the ORC "flat" is the sheet,
+which every solve already optimises). The spinnaker is flown unreefed (in a
+breeze the crew drops it rather than reef under it).
+
+The polar of each candidate comes from the same method (equilibrium or
+simulation); every cell keeps the fastest converged candidate, except that a
+reef must win by more than :data:`REEF_MIN_GAIN` over the fastest less-reefed
+candidate (a crew shakes out a reef that buys nothing; it also keeps solver noise
+from picking a reef in light air). ``info["sail_set"]`` (a grid of set names,
+``polar.json`` ``vpp.sail_set``) and ``info["reef"]`` (a grid of reef factors,
+``polar.json`` ``vpp.reef``) say what each cell used. A single-wing boat (no sail
+plan) has one candidate: ``main``, reef 1.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -22,6 +34,22 @@ from sail_sim.vpp.result import PolarResult
 
 PolarFn = Callable[[ModelParams], PolarResult]
 
+REEF_STEP = 0.1
+"""Spacing of the reef levels the VPP tries (fraction of full hoist)."""
+REEF_MIN_GAIN = 0.002
+"""A reefed candidate must be faster than the best less-reefed one by more than this fraction."""
+
+
+def reef_levels(boat: BoatParams) -> tuple[float, ...]:
+    """Reef factors the VPP tries, full hoist first: 1, 1 - step, ... down to ``sail_plan.reef_min``."""
+    sp = boat.sail_plan
+    lo = 1.0 if sp is None else sp.reef_min
+    n = math.floor((1.0 - lo) / REEF_STEP + 1e-9)
+    levels = [round(1.0 - k * REEF_STEP, 6) for k in range(n + 1)]
+    if levels[-1] - lo > 1e-9:
+        levels.append(round(lo, 6))
+    return tuple(levels)
+
 
 def candidate_sets(boat: BoatParams) -> tuple[int, ...]:
     """The sail sets the VPP tries for this boat (indices into :data:`sail_sim.sailplan.SET_NAMES`)."""
@@ -31,26 +59,56 @@ def candidate_sets(boat: BoatParams) -> tuple[int, ...]:
     return (SET_UPWIND, SET_SPINNAKER) if sp.has_spinnaker else (SET_UPWIND,)
 
 
+def candidates(boat: BoatParams) -> tuple[tuple[int, float], ...]:
+    """``(sail_set, reef)`` pairs the VPP solves: the upwind set at every reef level, the spinnaker unreefed."""
+    out = [(SET_UPWIND, r) for r in (reef_levels(boat) if boat.sail_plan is not None else (1.0,))]
+    out += [(s, 1.0) for s in candidate_sets(boat) if s != SET_UPWIND]
+    return tuple(out)
+
+
+def pick_fastest(speeds: np.ndarray, reefs: np.ndarray) -> np.ndarray:
+    """Index of the chosen candidate per cell: ``speeds`` (K, ...) (-inf = not converged), ``reefs`` (K,).
+
+    The fastest, except that a candidate reefed deeper than the fastest less-reefed one must beat it
+    by more than :data:`REEF_MIN_GAIN` (see the module docstring).
+    """
+    order = np.argsort(-np.asarray(reefs), kind="stable")  # full hoist first; ties keep the candidate order
+    best = np.full(speeds.shape[1:], order[0], dtype=int)
+    best_u = speeds[order[0]].copy()
+    for k in order[1:]:
+        u = speeds[k]
+        deeper = reefs[k] < reefs[best]
+        need = np.where(deeper & np.isfinite(best_u), best_u * (1.0 + REEF_MIN_GAIN), best_u)
+        win = u > need
+        best = np.where(win, k, best)
+        best_u = np.where(win, u, best_u)
+    return best
+
+
 def best_set_polar(boat: BoatParams, solve: PolarFn, coeffs: GenericCoefficients | None = None) -> PolarResult:
-    """Run ``solve(model_params(boat, coeffs=coeffs, sail_set=s))`` for each candidate set; the fastest per cell."""
-    sets = candidate_sets(boat)
-    results = [solve(model_params(boat, coeffs=coeffs, sail_set=s)) for s in sets]
+    """Run ``solve(model_params(boat, coeffs=coeffs, sail_set=s, reef=r))`` for each candidate; the fastest per cell."""
+    cands = candidates(boat)
+    results = [solve(model_params(boat, coeffs=coeffs, sail_set=s, reef=r)) for s, r in cands]
     if boat.sail_plan is None:
         res = results[0]
         res.info["sail_set"] = [["main"] * res.grid.shape[1] for _ in range(res.grid.shape[0])]
+        res.info["reef"] = np.ones(res.grid.shape).tolist()
         return res
     speeds = np.stack([np.where(r.converged, r.speed_mps, -np.inf) for r in results])
-    pick = np.argmax(speeds, axis=0)
+    reefs = np.array([r for _, r in cands])
+    pick = pick_fastest(speeds, reefs)
     first = results[0]
 
     def take(name: str) -> np.ndarray:
         arr = np.stack([getattr(r, name) for r in results])
         return np.asarray(np.take_along_axis(arr, pick[None], axis=0)[0])
 
-    names = np.array([SET_NAMES[s] for s in sets], dtype=object)[pick]
+    names = np.array([SET_NAMES[s] for s, _ in cands], dtype=object)[pick]
     info = dict(first.info)
     info["sail_set"] = names.tolist()
-    info["sail_sets_tried"] = [SET_NAMES[s] for s in sets]
+    info["sail_sets_tried"] = [SET_NAMES[s] for s in candidate_sets(boat)]
+    info["reef"] = reefs[pick].round(6).tolist()
+    info["reef_levels_tried"] = list(reef_levels(boat))
     return PolarResult(boat=first.boat, method=first.method, grid=first.grid, speed_mps=take("speed_mps"),
                        sheet_rad=take("sheet_rad"), heel_rad=take("heel_rad"), leeway_rad=take("leeway_rad"),
                        rudder_rad=take("rudder_rad"), status=take("status"),
