@@ -237,7 +237,7 @@ def check_full(refs: Sequence[RefBoat], co: GenericCoefficients, k: int) -> None
         twa = np.unique(np.concatenate([BEAT_TWA[::2], np.array(SPEED_TWA), RUN_TWA[::3]]))
         g = VppGrid.from_specs(tws_kn=",".join(f"{t:g}" for t in r.tws_kn), twa_deg=",".join(f"{a:g}" for a in twa))
         t0 = time.perf_counter()
-        full = best_set_polar(boat, lambda mp, g=g, boat=boat: equilibrium_polar(boat, g, keep_frac=None, mp=mp),
+        full = best_set_polar(boat, g, lambda mp, gg, boat=boat: equilibrium_polar(boat, gg, keep_frac=None, mp=mp),
                               coeffs=co)
         t_full = time.perf_counter() - t0
         t0 = time.perf_counter()

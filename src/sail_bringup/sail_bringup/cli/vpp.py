@@ -102,13 +102,15 @@ def run(args: argparse.Namespace) -> int:
     eq = sim = None
     if args.method in ("equilibrium", "both"):
         with tqdm(desc="equilibrium", unit="batch", leave=False) as bar:
-            eq = best_set_polar(boat, lambda mp: equilibrium_polar(boat, grid, n_scan=args.sheet_scan,
-                                                                    progress=bar.update, keep_frac=keep, mp=mp))
+            eq = best_set_polar(boat, grid, lambda mp, g: equilibrium_polar(boat, g, n_scan=args.sheet_scan,
+                                                                             progress=bar.update, keep_frac=keep,
+                                                                             mp=mp))
         _report(eq)
     if args.method in ("simulation", "both"):
         with tqdm(desc="simulation", unit="step", unit_scale=True, leave=False) as bar:
-            sim = best_set_polar(boat, lambda mp: simulation_polar(boat, grid, n_scan=args.sheet_scan,
-                                                                   progress=bar.update, keep_frac=keep, mp=mp))
+            sim = best_set_polar(boat, grid, lambda mp, g: simulation_polar(boat, g, n_scan=args.sheet_scan,
+                                                                            progress=bar.update, keep_frac=keep,
+                                                                            mp=mp))
         _report(sim)
     main = eq if eq is not None else sim
     assert main is not None
