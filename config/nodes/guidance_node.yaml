@@ -39,6 +39,12 @@ guidance_node:
     sail.spinnaker_margin_rad: 0.08726646259971647
     # no second sail-set change within this time of the last (s); allowed: float in [0, 3600] s
     sail.sail_set_dwell_s: 60.0
+    # reef by the polar's reef factors (vpp.reef; a polar without them, or a boat that cannot reef, always sails at full hoist). The polar's sheet is the reefed boat's: switch this off only with a polar made at full hoist (sail_plan.reef_min 1); allowed: true or false
+    sail.reef: true
+    # hysteresis: reef only when the polar asks for it even this far below the true wind speed now, shake out only when even this far above (m/s); allowed: float in [0, 10] m/s
+    sail.reef_margin_mps: 1.0
+    # no second reef change within this time of the last (s); allowed: float in [0, 3600] s
+    sail.reef_dwell_s: 30.0
     # kp (rad rudder per rad heading error); allowed: float in [0, 50] rad rudder per rad heading error
     heading.kp: 1.0
     # ki (rad rudder per rad error per s); allowed: float in [0, 50] rad rudder per rad error per s

@@ -74,7 +74,8 @@ class SailControllerConfig(Validated):
     sail_set_dwell_s: float = param(60.0, lo=0.0, hi=3600.0, unit="s",
                                     doc="no second sail-set change within this time of the last")
     reef: bool = flag(True, doc="reef by the polar's reef factors (vpp.reef; a polar without them, or a boat "
-                                "that cannot reef, always sails at full hoist)")
+                                "that cannot reef, always sails at full hoist). The polar's sheet is the reefed "
+                                "boat's: switch this off only with a polar made at full hoist (sail_plan.reef_min 1)")
     reef_margin_mps: float = param(1.0, lo=0.0, hi=10.0, unit="m/s",
                                    doc="hysteresis: reef only when the polar asks for it even this far below the "
                                        "true wind speed now, shake out only when even this far above")
