@@ -3,7 +3,7 @@
 
 For each of the 16 boats of ``../shared/reference/polars/orc_calibration.json``:
 ``sailbot boat derive`` rules on its certificate ``sizes`` -> boat -> polar (the fast
-compiled VPP path, :mod:`sail_sim.vpp.fast`, both sail sets, the fastest per cell)
+compiled VPP path, :mod:`sail_sim.vpp.fast`, both sail sets and the reef levels, the fastest per cell)
 -> errors against the ORC polar:
 
 - speed: ``|ours / ORC - 1|`` over TWS 6-20 kn x TWA 52-150 deg (median, 90th percentile);
@@ -44,7 +44,7 @@ from sail_sim.derive import derive_boat_dict, dims_from_dict
 from sail_sim.params import model_params
 from sail_sim.sailplan import SET_SPINNAKER, SET_UPWIND
 from sail_sim.vpp.fast import fast_polar
-from sail_sim.vpp.sail_sets import candidate_sets
+from sail_sim.vpp.sail_sets import REEF_MIN_GAIN, candidate_sets, candidates, pick_fastest
 
 REF = Path(__file__).resolve().parents[1] / "tests" / "data" / "orc_calibration.json"
 """A copy of ../shared/reference/polars/orc_calibration.json (16 ORC club-certificate polars), kept in the repo."""
@@ -92,25 +92,38 @@ def derive(ref: RefBoat, co: GenericCoefficients) -> BoatParams:
 
 def polar_kn(boat: BoatParams, co: GenericCoefficients, tws_kn: np.ndarray, twa_deg: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
-    """Fastest-set speed (kn) and the set index on the grid (n_tws, n_twa), fast path."""
+    """Fastest-candidate speed (kn) and the set index on the grid (n_tws, n_twa), fast path.
+
+    The candidates of :func:`sail_sim.vpp.sail_sets.candidates`: the upwind set at each reef level
+    (a deeper level only where the level above still won, as ``sailbot vpp`` does), the spinnaker
+    unreefed; picked by :func:`sail_sim.vpp.sail_sets.pick_fastest` (a reef must gain > 0.2 %).
+    """
     tw, ta = np.meshgrid(tws_kn * KN, np.radians(twa_deg), indexing="ij")
-    best = np.full(tw.shape, -np.inf)
-    which = np.zeros(tw.shape, dtype=int)
-    for s in candidate_sets(boat):
-        mp = model_params(boat, coeffs=co, sail_set=s)
+    cands = candidates(boat)
+    speeds = np.full((len(cands), *tw.shape), -np.inf)
+    best_up = np.full(tw.shape, -np.inf)
+    best_reef = np.ones(tw.shape)
+    levels: list[float] = []
+    for k, (s, reef) in enumerate(cands):
+        mp = model_params(boat, coeffs=co, sail_set=s, reef=reef)
         # the spinnaker never pays close-hauled, the headsail never dead downwind: skip those cells
         mask = (ta >= math.radians(75.0)) if s == SET_SPINNAKER else (ta <= math.radians(165.0))
         if s == SET_UPWIND and len(candidate_sets(boat)) == 1:
             mask = np.ones_like(mask)
-        u, _, _ = fast_polar(mp, tw[mask], ta[mask], n_scan=N_SCAN)
-        u = np.where(np.isfinite(u), u / KN, -np.inf)
-        cur = best[mask]
-        better = u > cur
-        cur[better] = u[better]
-        best[mask] = cur
-        w = which[mask]
-        w[better] = s
-        which[mask] = w
+        if s == SET_UPWIND and len(levels) >= 2:
+            mask &= best_reef == levels[-1]
+        if np.any(mask):
+            u, _, _ = fast_polar(mp, tw[mask], ta[mask], n_scan=N_SCAN)
+            speeds[k][mask] = np.where(np.isfinite(u), u / KN, -np.inf)
+        if s == SET_UPWIND:
+            levels.append(reef)
+            deeper = np.isfinite(best_up) & (reef < best_reef)
+            win = speeds[k] > np.where(deeper, best_up * (1.0 + REEF_MIN_GAIN), best_up)
+            best_up = np.where(win, speeds[k], best_up)
+            best_reef = np.where(win, reef, best_reef)
+    pick = pick_fastest(speeds, np.array([r for _, r in cands]))
+    best = np.take_along_axis(speeds, pick[None], axis=0)[0]
+    which = np.array([s for s, _ in cands])[pick]
     return np.where(np.isfinite(best), best, np.nan), which
 
 
