@@ -105,6 +105,7 @@ CORE_MODULES = [
     "sail_pilot.guidance.sealeon",
     "sail_pilot.guidance.layline",
     "sail_pilot.holding",
+    "sail_pilot.overshoot",
     "sail_pilot.irons",
     "sail_pilot.maneuver",
     "sail_pilot.pilot",

@@ -32,7 +32,7 @@ def test_shipped_mission_is_valid(name: str) -> None:
 def test_default_is_paper2_windward_leeward_course() -> None:
     m = load_mission("default")
     raw, _ = read_mission_dict("default")
-    assert m.boat == "first_class_8" and m.duration_s == 1823.0
+    assert m.boat == "first_class_8" and m.duration_s == 2200.0
     assert [w.radius_m for w in m.waypoints] == [25.0, 25.0]
     wind = raw["environment"]["wind"]
     assert 140.0 <= wind["from_deg"] <= 160.0 and "gusts" in wind

@@ -129,6 +129,14 @@ guidance_node:
     maneuver.speed_ref_tau_s: 300.0
     # a tack waits for way on at most this long (s); allowed: float in [0, 3600] s
     maneuver.max_wait_s: 90.0
+    # select the course again when the boat has passed the active mark without validating it (a course held for a whole course period rounds it in circles); allowed: true or false
+    overshoot.enabled: true
+    # only a boat that came this close to the mark (in mark radii) has passed it (mark radii); allowed: float in [1, 20] mark radii
+    overshoot.range_radii: 4.0
+    # this close to the mark (in mark radii), select the course at every fix (mark radii); allowed: float in [0, 20] mark radii
+    overshoot.homing_radii: 3.0
+    # passed: this much farther than the closest approach (and approached by at least as much since the last course selection) (mark radii); allowed: float in [0.05, 5] mark radii
+    overshoot.margin_radii: 0.4
     # select a new course as soon as a mark is validated (False: wait for the next course task, as the SeaLeon); allowed: true or false
     replan_on_waypoint: true
     # a tack/jibe is over once the heading is this close to the new one (rad); allowed: float in [0.0174533, 1.5708] rad

@@ -150,6 +150,21 @@ class HoldConfig(Validated):
 
 
 @dataclass(frozen=True)
+class OvershootConfig(Validated):
+    """A fresh course selection once the boat sails past the active mark unvalidated (:mod:`sail_pilot.overshoot`)."""
+
+    enabled: bool = flag(True, doc="select the course again when the boat has passed the active mark without "
+                                   "validating it (a course held for a whole course period rounds it in circles)")
+    range_radii: float = param(4.0, lo=1.0, hi=20.0, unit="mark radii",
+                               doc="only a boat that came this close to the mark (in mark radii) has passed it")
+    homing_radii: float = param(3.0, lo=0.0, hi=20.0, unit="mark radii",
+                                doc="this close to the mark (in mark radii), select the course at every fix")
+    margin_radii: float = param(0.4, lo=0.05, hi=5.0, unit="mark radii",
+                                doc="passed: this much farther than the closest approach (and approached by at "
+                                    "least as much since the last course selection)")
+
+
+@dataclass(frozen=True)
 class IronsConfig(Validated):
     """Getting out of irons, for every strategy (see :mod:`sail_pilot.irons`)."""
 
@@ -206,6 +221,7 @@ class PilotConfig(Validated):
     hold: HoldConfig = nested(HoldConfig)
     irons: IronsConfig = nested(IronsConfig)
     maneuver: ManeuverConfig = nested(ManeuverConfig)
+    overshoot: OvershootConfig = nested(OvershootConfig)
     replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
                                               "(False: wait for the next course task, as the SeaLeon)")
     maneuver_done_tol_rad: float = param(math.radians(15.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",

@@ -23,6 +23,7 @@ from sail_pilot.holding import HoldCommand, MarkHolder
 from sail_pilot.irons import IronsCommand, IronsRecovery
 from sail_pilot.maneuver import ManeuverGuard
 from sail_pilot.modes import MANEUVER_MODES, Maneuver, Mode, SheetSource
+from sail_pilot.overshoot import OvershootWatch
 from sail_pilot.polar import Polar
 from sail_pilot.stages import GuidanceOutput, SailRequest
 from sail_pilot.waypoints import Mark, Origin, WaypointManager
@@ -42,6 +43,7 @@ class GuidanceStage:
         self.holder = MarkHolder(config.hold, config.sail.done_sheet_rad, config.sail.min_sheet_rad)
         self.irons = IronsRecovery(config.irons, config.sail.max_sheet_rad)
         self.guard = ManeuverGuard(config.maneuver)
+        self.overshoot = OvershootWatch(config.overshoot)
         self.yaw_enu_rad: float | None = None
         self.fix: GpsReading | None = None
         self.fix_enu_m: tuple[float, float] | None = None
@@ -104,9 +106,15 @@ class GuidanceStage:
         self.fix_enu_m = self.origin.to_enu(r.lat_deg, r.lon_deg)
         ev = self.waypoints.update(now_s, *self.fix_enu_m)
         if ev is None:
+            mark = self.waypoints.active
+            if mark is not None and not self.holder.active and self.overshoot.update(
+                    math.hypot(self.fix_enu_m[0] - mark.east_m, self.fix_enu_m[1] - mark.north_m), mark.radius_m):
+                self.select_course(now_s, "passed the mark")
+                return True
             return False
         self.events.append(ev)
         self.holder.reset()
+        self.overshoot.reset()
         self.guard.reset()  # a new leg from a standstill in the mark: no tack waits for the old leg's speed
         if self.waypoints.done:
             self.events.append(MissionComplete(now_s, len(self.waypoints.marks)))
@@ -127,6 +135,7 @@ class GuidanceStage:
 
     def select_course(self, now_s: float, reason: str = "course task") -> None:
         """The strategy's full course selection."""
+        self.overshoot.reset()
         sit = self.situation(now_s)
         if sit is not None:
             self._apply(now_s, self.strategy.decide(sit))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
@@ -97,9 +98,9 @@ def test_the_simulator_reefs_as_a_ramp_and_a_reefed_boat_heels_less() -> None:
     rec = _close_reach(sim, sp.reef_time_s + 60.0)
     ramp = [(t, r) for t, r, _ in rec if r > sp.reef_min]
     assert ramp[-1][0] - t0 == pytest.approx(sp.reef_time_s, abs=2 * sim.dt_s)    # the whole ramp takes reef_time
-    assert all(b <= a for (_, a), (_, b) in zip(ramp, ramp[1:], strict=False))   # monotone
+    assert all(b <= a for (_, a), (_, b) in itertools.pairwise(ramp))   # monotone
     assert abs(rec[-1][2]) < heel_full
-    with pytest.raises(SimulatorError, match="reef 1.5 is out of range"):
+    with pytest.raises(SimulatorError, match=r"reef 1\.5 is out of range"):
         sim.request_reef(1.5)
     bare = Simulator(model_params(load_boat("robot_1m8")))
     assert not bare.request_reef(0.8) and bare.reef == 1.0
