@@ -19,6 +19,8 @@ sail_controller_node:
     sail.bear_away_ease_rad: 0.17453292519943295
     # the bear-away assist only acts closer to the wind than this (rad); allowed: float in [0, 1.5708] rad
     sail.bear_away_max_twa_rad: 0.6981317007977318
+    # and only while the speed over ground is at least this fraction of the recent cruising speed (the maneuver guard's): a keelboat that has lost its way needs its sail's drive to steer again, eased right out it stops dead at 25-30 deg TWA; None: whatever the speed; allowed: float in [0, 1] or .nan (not set)
+    sail.bear_away_min_speed_fraction: 0.5
     # hoist and drop the spinnaker by the polar's sail sets (a polar without them, or a boat without a spinnaker, never flies one); allowed: true or false
     sail.spinnaker: true
     # hysteresis: hoist at the polar's hoist angle + margin, drop below it - margin (true wind angle) (rad); allowed: float in [0, 0.767945] rad

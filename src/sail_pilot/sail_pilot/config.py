@@ -66,6 +66,11 @@ class SailControllerConfig(Validated):
                                                  "than this (a tight sail pins the bow to the wind); None: never")
     bear_away_max_twa_rad: float = param(math.radians(40.0), lo=0.0, hi=HALF_PI, unit="rad",
                                          doc="the bear-away assist only acts closer to the wind than this")
+    bear_away_min_speed_fraction: float | None = param(
+        0.5, lo=0.0, hi=1.0, optional=True, unit="",
+        doc="and only while the speed over ground is at least this fraction of the recent cruising speed (the "
+            "maneuver guard's): a keelboat that has lost its way needs its sail's drive to steer again, eased "
+            "right out it stops dead at 25-30 deg TWA; None: whatever the speed")
     spinnaker: bool = flag(True, doc="hoist and drop the spinnaker by the polar's sail sets (a polar without "
                                      "them, or a boat without a spinnaker, never flies one)")
     spinnaker_margin_rad: float = param(math.radians(5.0), lo=0.0, hi=math.radians(44.0), unit="rad",

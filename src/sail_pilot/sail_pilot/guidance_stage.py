@@ -177,10 +177,13 @@ class GuidanceStage:
         if w is None or yaw is None:
             return SailRequest()
         # no bear-away easing through a tack (the sail's drive carries the boat round and fills it on the
-        # new tack) nor while recovering from irons (the recovery eases the sheet itself)
+        # new tack), nor while recovering from irons (the recovery eases the sheet itself), nor once the
+        # boat has lost its way (eased right out it would stop dead: it needs the drive to steer again)
+        frac = self.config.sail.bear_away_min_speed_fraction
+        way_on = frac is None or self.guard.sog_mps >= frac * self.guard.speed_ref_mps
         return SailRequest(w.speed_mps, w.twa_rad(yaw), w.awa_rad,
                            w.twa_rad(desired) if desired is not None else None,
-                           assist=self.maneuvering != Maneuver.TACK and irons is None)
+                           assist=self.maneuvering != Maneuver.TACK and irons is None and way_on)
 
     def _release(self, now_s: float, steady: bool) -> None:
         """Feed the maneuver guard the speed; steer a held-back decision once it may be."""
