@@ -4,7 +4,7 @@ With a microcontroller as the pilot (HIL) there is no guidance_node to report
 validations, so a referee applies the mission's waypoint rule to the emulated
 ``/gps/fix`` (the fixes the MCU is sent).
 
-It follows ``/clock`` (simulated time), ``/pilot/mode``, ``/pilot/status``
+It follows the simulated time (the stamps of ``/sim/odom``), ``/pilot/mode``, ``/pilot/status``
 (the pilot's events as guidance_node reports them: validations, tacks, jibes,
 modes, watchdog) and the ground truth ``/sim/odom`` + ``/sim/true_wind``
 (distance sailed, VMG, speed, tacks and jibes from the physics), and feeds
@@ -15,6 +15,7 @@ is connected and unpauses the simulator.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -24,7 +25,7 @@ from sail_bringup.engine.outputs import EventWriter
 from sail_bringup.engine.summary import RunSummary
 from sail_bringup.errors import BringupError
 from sail_bringup.graph.specs import MONITOR_NODE
-from sail_msgs_py import msgconv, topics
+from sail_msgs_py import msgconv, topics, wire
 from sail_msgs_py.cdr import header_stamp_s
 from sail_msgs_py.errors import CdrError
 from sail_msgs_py.lockstep import ack_msg
@@ -33,6 +34,8 @@ from sail_msgs_py.rosutil import Probe
 from sail_pilot.modes import Mode
 
 TRAJECTORY_PERIOD_S = 1.0
+WINDS_KEPT = 16
+"""True winds kept by stamp (the latest): enough for a row's odometry to find its own."""
 
 
 @dataclass(frozen=True)
@@ -81,12 +84,16 @@ class GraphMonitor:
         self._next_row_s = 0.0
         node = self.probe.node
         sub = self._subscribe
-        sub(topics.CLOCK, lambda m: setattr(self, "sim_time_s", msgconv.stamp_to_s(m.clock)))
+        # the simulated time comes from the odometry's stamps (published with every /clock tick), not from a
+        # /clock subscription: one reader fewer for sim_node to serve at every tick
         sub(topics.PILOT_MODE, lambda m: setattr(self, "mode", str(m.data)))
         sub(topics.PILOT_STATUS, self._on_status)
         # ground truth arrives serialized and is deserialized once per trajectory row (1 s), not at 10 Hz
         self._wind_bytes: bytes | None = None
-        sub(topics.SIM_TRUE_WIND, lambda data: setattr(self, "_wind_bytes", data), raw=True)
+        self._winds: dict[float, bytes] = {}
+        """The last true winds by stamp, s: a row pairs its odometry with the wind of the same stamp (DDS does
+        not order messages across topics)."""
+        sub(topics.SIM_TRUE_WIND, self._on_wind_bytes, raw=True)
         sub(topics.SIM_ODOM, self._on_odom_bytes, raw=True)
         self.stop_reason: str | None = None
         """sim_node's ``/sim/stopped``: why the simulation stopped before the mission's end (None: it did not)."""
@@ -104,28 +111,37 @@ class GraphMonitor:
         self.probe.node.create_subscription(topic.msg_class(), self.name(topic), cb, topic.qos.to_rclpy(), raw=raw)
 
     def _on_odom_bytes(self, data: bytes) -> None:
+        try:
+            stamp_s: float | None = header_stamp_s(data)
+        except CdrError:
+            stamp_s = None  # bytes it cannot peek into: decode them all (the time then comes from the message)
+        if stamp_s is not None:
+            self.sim_time_s = max(self.sim_time_s, stamp_s)
         if self.lockstep is not None:
             self._on_lockstep_odom(data)
             return
+        if stamp_s is not None and stamp_s + 1e-9 < self._next_row_s:
+            return
+        self._deserialize_row(data, self._wind_bytes, force=False)
+
+    def _on_wind_bytes(self, data: bytes) -> None:
+        self._wind_bytes = data
         try:
-            if header_stamp_s(data) + 1e-9 < self._next_row_s:
-                return
+            self._winds[header_stamp_s(data)] = data
         except CdrError:
-            pass  # bytes it cannot peek into: deserialize them all
-        from rclpy.serialization import deserialize_message
+            return
+        while len(self._winds) > WINDS_KEPT:
+            del self._winds[min(self._winds)]
 
-        if self._wind_bytes is not None:
-            w = deserialize_message(self._wind_bytes, topics.SIM_TRUE_WIND.msg_class())
-            self.true_wind = (float(w.vector.x), float(w.vector.y))
-        self._on_odom(deserialize_message(data, topics.SIM_ODOM.msg_class()))
-
-    def _deserialize_row(self, data: bytes, wind: bytes | None) -> None:
-        from rclpy.serialization import deserialize_message
-
+    def _deserialize_row(self, data: bytes, wind: bytes | None, force: bool = True) -> None:
+        """Decode the odometry and the true wind of its stamp (else ``wind``, the latest when the odometry
+        came) with :mod:`sail_msgs_py.wire`."""
+        with contextlib.suppress(CdrError):
+            wind = self._winds.get(header_stamp_s(data), wind)
         if wind is not None:
-            w = deserialize_message(wind, topics.SIM_TRUE_WIND.msg_class())
-            self.true_wind = (float(w.vector.x), float(w.vector.y))
-        self._on_odom(deserialize_message(data, topics.SIM_ODOM.msg_class()), force=True)
+            _, w = wire.vector3_from_cdr(wind)
+            self.true_wind = (w[0], w[1])
+        self._on_odom(wire.odometry_from_cdr(data), force=force)
 
     def _on_lockstep_odom(self, data: bytes) -> None:
         """Lock-step: a row at every row instant and at the end (the in-process engine's rows), none after done.
@@ -192,8 +208,8 @@ class GraphMonitor:
             elif st.name == "guidance":
                 self.status = kv
 
-    def _on_odom(self, msg: Any, force: bool = False) -> None:
-        s = msgconv.odom_state_from_msg(msg)
+    def _on_odom(self, s: msgconv.OdomState, force: bool = False) -> None:
+        self.sim_time_s = max(self.sim_time_s, s.t_s)
         if s.t_s + 1e-9 < self._next_row_s and not force:
             return
         self._next_row_s = s.t_s + TRAJECTORY_PERIOD_S
