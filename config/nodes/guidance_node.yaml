@@ -33,12 +33,20 @@ guidance_node:
     sail.bear_away_ease_rad: 0.17453292519943295
     # the bear-away assist only acts closer to the wind than this (rad); allowed: float in [0, 1.5708] rad
     sail.bear_away_max_twa_rad: 0.6981317007977318
+    # and only while the speed over ground is at least this fraction of the recent cruising speed (the maneuver guard's): a keelboat that has lost its way needs its sail's drive to steer again, eased right out it stops dead at 25-30 deg TWA; None: whatever the speed; allowed: float in [0, 1] or .nan (not set)
+    sail.bear_away_min_speed_fraction: 0.5
     # hoist and drop the spinnaker by the polar's sail sets (a polar without them, or a boat without a spinnaker, never flies one); allowed: true or false
     sail.spinnaker: true
     # hysteresis: hoist at the polar's hoist angle + margin, drop below it - margin (true wind angle) (rad); allowed: float in [0, 0.767945] rad
     sail.spinnaker_margin_rad: 0.08726646259971647
     # no second sail-set change within this time of the last (s); allowed: float in [0, 3600] s
     sail.sail_set_dwell_s: 60.0
+    # reef by the polar's reef factors (vpp.reef; a polar without them, or a boat that cannot reef, always sails at full hoist). The polar's sheet is the reefed boat's: switch this off only with a polar made at full hoist (sail_plan.reef_min 1); allowed: true or false
+    sail.reef: true
+    # hysteresis: reef only when the polar asks for it even this far below the true wind speed now, shake out only when even this far above (m/s); allowed: float in [0, 10] m/s
+    sail.reef_margin_mps: 1.0
+    # no second reef change within this time of the last (s); allowed: float in [0, 3600] s
+    sail.reef_dwell_s: 30.0
     # kp (rad rudder per rad heading error); allowed: float in [0, 50] rad rudder per rad heading error
     heading.kp: 1.0
     # ki (rad rudder per rad error per s); allowed: float in [0, 50] rad rudder per rad error per s
@@ -123,6 +131,14 @@ guidance_node:
     maneuver.speed_ref_tau_s: 300.0
     # a tack waits for way on at most this long (s); allowed: float in [0, 3600] s
     maneuver.max_wait_s: 90.0
+    # select the course again when the boat has passed the active mark without validating it (a course held for a whole course period rounds it in circles); allowed: true or false
+    overshoot.enabled: true
+    # only a boat that came this close to the mark (in mark radii) has passed it (mark radii); allowed: float in [1, 20] mark radii
+    overshoot.range_radii: 4.0
+    # this close to the mark (in mark radii), select the course at every fix (mark radii); allowed: float in [0, 20] mark radii
+    overshoot.homing_radii: 3.0
+    # passed: this much farther than the closest approach (and approached by at least as much since the last course selection) (mark radii); allowed: float in [0.05, 5] mark radii
+    overshoot.margin_radii: 0.4
     # select a new course as soon as a mark is validated (False: wait for the next course task, as the SeaLeon); allowed: true or false
     replan_on_waypoint: true
     # a tack/jibe is over once the heading is this close to the new one (rad); allowed: float in [0.0174533, 1.5708] rad

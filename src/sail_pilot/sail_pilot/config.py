@@ -66,6 +66,11 @@ class SailControllerConfig(Validated):
                                                  "than this (a tight sail pins the bow to the wind); None: never")
     bear_away_max_twa_rad: float = param(math.radians(40.0), lo=0.0, hi=HALF_PI, unit="rad",
                                          doc="the bear-away assist only acts closer to the wind than this")
+    bear_away_min_speed_fraction: float | None = param(
+        0.5, lo=0.0, hi=1.0, optional=True, unit="",
+        doc="and only while the speed over ground is at least this fraction of the recent cruising speed (the "
+            "maneuver guard's): a keelboat that has lost its way needs its sail's drive to steer again, eased "
+            "right out it stops dead at 25-30 deg TWA; None: whatever the speed")
     spinnaker: bool = flag(True, doc="hoist and drop the spinnaker by the polar's sail sets (a polar without "
                                      "them, or a boat without a spinnaker, never flies one)")
     spinnaker_margin_rad: float = param(math.radians(5.0), lo=0.0, hi=math.radians(44.0), unit="rad",
@@ -73,6 +78,14 @@ class SailControllerConfig(Validated):
                                             "it - margin (true wind angle)")
     sail_set_dwell_s: float = param(60.0, lo=0.0, hi=3600.0, unit="s",
                                     doc="no second sail-set change within this time of the last")
+    reef: bool = flag(True, doc="reef by the polar's reef factors (vpp.reef; a polar without them, or a boat "
+                                "that cannot reef, always sails at full hoist). The polar's sheet is the reefed "
+                                "boat's: switch this off only with a polar made at full hoist (sail_plan.reef_min 1)")
+    reef_margin_mps: float = param(1.0, lo=0.0, hi=10.0, unit="m/s",
+                                   doc="hysteresis: reef only when the polar asks for it even this far below the "
+                                       "true wind speed now, shake out only when even this far above")
+    reef_dwell_s: float = param(30.0, lo=0.0, hi=3600.0, unit="s",
+                                doc="no second reef change within this time of the last")
 
     def check(self) -> None:
         if self.min_sheet_rad > self.max_sheet_rad:
@@ -142,6 +155,21 @@ class HoldConfig(Validated):
 
 
 @dataclass(frozen=True)
+class OvershootConfig(Validated):
+    """A fresh course selection once the boat sails past the active mark unvalidated (:mod:`sail_pilot.overshoot`)."""
+
+    enabled: bool = flag(True, doc="select the course again when the boat has passed the active mark without "
+                                   "validating it (a course held for a whole course period rounds it in circles)")
+    range_radii: float = param(4.0, lo=1.0, hi=20.0, unit="mark radii",
+                               doc="only a boat that came this close to the mark (in mark radii) has passed it")
+    homing_radii: float = param(3.0, lo=0.0, hi=20.0, unit="mark radii",
+                                doc="this close to the mark (in mark radii), select the course at every fix")
+    margin_radii: float = param(0.4, lo=0.05, hi=5.0, unit="mark radii",
+                                doc="passed: this much farther than the closest approach (and approached by at "
+                                    "least as much since the last course selection)")
+
+
+@dataclass(frozen=True)
 class IronsConfig(Validated):
     """Getting out of irons, for every strategy (see :mod:`sail_pilot.irons`)."""
 
@@ -198,6 +226,7 @@ class PilotConfig(Validated):
     hold: HoldConfig = nested(HoldConfig)
     irons: IronsConfig = nested(IronsConfig)
     maneuver: ManeuverConfig = nested(ManeuverConfig)
+    overshoot: OvershootConfig = nested(OvershootConfig)
     replan_on_waypoint: bool = flag(True, doc="select a new course as soon as a mark is validated "
                                               "(False: wait for the next course task, as the SeaLeon)")
     maneuver_done_tol_rad: float = param(math.radians(15.0), lo=math.radians(1.0), hi=math.pi / 2, unit="rad",
