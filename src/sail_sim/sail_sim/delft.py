@@ -37,6 +37,7 @@ import numpy as np
 from numba import njit
 
 from sail_sim import kernel_cache
+from sail_sim.tables import lerp_table
 
 kernel_cache.ensure_fresh()
 
@@ -146,15 +147,11 @@ def rr_table(hull: CanoeBody) -> tuple[np.ndarray, np.ndarray]:
 
 @njit(cache=True, inline="always")
 def table_lookup(table: np.ndarray, start: int, fn: float) -> float:
-    """Linear interpolation of ``table[start:start + TABLE_LEN]`` at Froude number ``fn`` (>= 0; flat past the end)."""
-    x = fn / TABLE_DFN
-    if x <= 0.0:
-        return 0.0
-    i = int(x)
-    if i >= TABLE_LEN - 1:
-        return float(table[start + TABLE_LEN - 1])
-    f = x - i
-    return float((1.0 - f) * table[start + i] + f * table[start + i + 1])
+    """Linear interpolation of ``table[start:start + TABLE_LEN]`` at Froude number ``fn`` (>= 0; flat past the end).
+
+    The table starts at Fn 0, where the residuary resistance is 0 (:func:`rr_table`), so Fn <= 0 gives 0.
+    """
+    return lerp_table(table, start, TABLE_LEN, fn / TABLE_DFN)
 
 
 @njit(cache=True, inline="always")

@@ -59,9 +59,9 @@ import math
 
 import numpy as np
 from numba import njit
-from scipy.interpolate import PchipInterpolator
 
 from sail_sim import kernel_cache
+from sail_sim.tables import lerp_table
 
 kernel_cache.ensure_fresh()
 
@@ -93,6 +93,8 @@ N_SETS = 3
 
 def sail_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
     """``(C_L, C_Dp)`` of one sail kind on AWA = 0, 1, ... 180 deg (PCHIP; outside the table: 0 lift, end drag)."""
+    from scipy.interpolate import PchipInterpolator  # scipy only when a boat's tables are built (start-up)
+
     awa, cl, cd = (np.asarray(a, dtype=float) for a in ORC_TABLES[kind])
     x = np.arange(N_AWA, dtype=float)
     lift = PchipInterpolator(awa, cl, extrapolate=False)(x)
@@ -136,13 +138,8 @@ def set_tables(areas_m2: dict[str, float], k_lift: float, k_drag: float, k_spin:
 
 @njit(cache=True, inline="always")
 def awa_lookup(tab: np.ndarray, start: int, awa_deg: float) -> float:
-    """Linear interpolation of ``tab[start:start + N_AWA]`` at ``awa_deg`` in [0, 180]."""
-    x = min(max(awa_deg, 0.0), 180.0)
-    i = int(x)
-    if i >= N_AWA - 1:
-        return float(tab[start + N_AWA - 1])
-    f = x - i
-    return float((1.0 - f) * tab[start + i] + f * tab[start + i + 1])
+    """Linear interpolation of ``tab[start:start + N_AWA]`` at ``awa_deg`` in [0, 180] (1-deg grid from 0)."""
+    return lerp_table(tab, start, N_AWA, awa_deg)
 
 
 @njit(cache=True, inline="always")

@@ -23,8 +23,11 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from sail_sim import model as m
+from sail_sim import observables as ob
+from sail_sim.advance import rk4_advance
 from sail_sim.boat import BoatParams
 from sail_sim.current import UniformCurrent
+from sail_sim.divergence import BOUNDS, first_out_of_bounds
 from sail_sim.environment import Environment
 from sail_sim.errors import SimulatorError
 from sail_sim.fields.sources import FieldCurrent, FieldWind
@@ -32,6 +35,8 @@ from sail_sim.integrator import SCRATCH, rk4_step
 from sail_sim.params import ModelParams, model_params
 from sail_sim.sailplan import SET_MAIN_ONLY, SET_SPINNAKER, SET_UPWIND
 from sail_sim.wind import ConstantWind, apply_gust
+
+_NO_GUSTS = np.zeros(0)
 
 
 @dataclass(frozen=True)
@@ -244,6 +249,44 @@ class Simulator:
         if self.t_s >= self._set_done_s and self._P[m.P_SET] != self._set_target:
             self._P[m.P_SET] = float(self._set_target)
 
+    def advance(self, n_steps: int, rudder_cmd_rad: np.ndarray | float, sheet_cmd_rad: np.ndarray | float) -> int:
+        """``n_steps`` calls of :meth:`step` with these commands, in one compiled call when the environment allows.
+
+        Bit-identical to stepping one ``dt`` at a time (:mod:`sail_sim.advance`). The compiled path
+        serves a constant base wind (with or without gusts), a uniform current and waves not read
+        from a file; any other environment steps in Python. It stops after the first step whose state
+        is not finite or out of the divergence bounds (:data:`sail_sim.divergence.BOUNDS`), so that a
+        :class:`~sail_sim.divergence.DivergenceGuard` checked afterwards reports that instant.
+        Returns the number of steps done.
+        """
+        n = int(n_steps)
+        if n <= 0:
+            return 0
+        self._set_cmd(self._cmd_r, rudder_cmd_rad, "rudder_cmd_rad")
+        self._set_cmd(self._cmd_s, sheet_cmd_rad, "sheet_cmd_rad")
+        e = self.env
+        if not (isinstance(e.wind.base, ConstantWind) and isinstance(e.current, UniformCurrent)
+                and e.wave_field is None):
+            for k in range(n):
+                self.step(self._cmd_r, self._cmd_s)
+                if first_out_of_bounds(self.state, BOUNDS) >= 0:
+                    return k + 1
+            return n
+        self._env_now()  # the constant base wind and current, computed once as step() does
+        assert self._wind_base is not None and self._cur_const is not None
+        if e.wind.gusts is None:
+            gs = gd = _NO_GUSTS
+            gdt = 1.0
+        else:
+            gs, gd = e.wind.gusts.grid_until(self.t_s + (n + 1) * self.dt_s)
+            gdt = e.wind.gusts.grid_dt_s
+        done, t = rk4_advance(n, self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet,
+                              self._wind_base, gs, gd, gdt, self._wind_buf, self._cur_const, self._wave, self.t_s,
+                              self.dt_s, self._P, self._scratch, self._set_done_s, float(self._set_target), BOUNDS)
+        self._steps += int(done)
+        self.t_s = float(t)
+        return int(done)
+
     def _set_cmd(self, buf: np.ndarray, x: np.ndarray | float, name: str) -> None:
         if isinstance(x, float | int):
             v = float(x)
@@ -279,25 +322,16 @@ class Simulator:
         return out
 
     def outputs(self) -> SimOutputs:
-        """The observable quantities of every boat now (see :class:`SimOutputs`)."""
-        st = self.state
+        """The observable quantities of every boat now (see :class:`SimOutputs`), one compiled pass."""
         w, c = self._env_now()
-        f = self.forces()
-        d = np.empty_like(st)
-        m.batch_derivatives(st, self.rudder_rad, self._sheet, w, c, self._wave, self.t_s, self._P, d)
-        yaw = st[:, m.IYAW]
-        cy, sy = np.cos(yaw), np.sin(yaw)
-        u, v, r = st[:, m.IU], st[:, m.IV], st[:, m.IR]
-        vel = np.stack([d[:, m.IE], d[:, m.IN]], axis=1)
-        ug = cy * vel[:, 0] + sy * vel[:, 1]
-        vg = -sy * vel[:, 0] + cy * vel[:, 1]
-        acc = np.stack([d[:, m.IU] - r * v, d[:, m.IV] + r * u], axis=1)
+        o = np.empty((self.n, ob.NO))
+        ob.batch_outputs(self.state, self.rudder_rad, self._sheet, w, c, self._wave, self.t_s, self._P, o)
         return SimOutputs(
-            t_s=self.t_s, east_m=st[:, m.IE].copy(), north_m=st[:, m.IN].copy(), yaw_enu_rad=yaw.copy(),
-            u_water_mps=u.copy(), v_water_mps=v.copy(), u_ground_mps=ug, v_ground_mps=vg, r_radps=r.copy(),
-            heel_rad=st[:, m.IPHI].copy(), p_radps=st[:, m.IP].copy(), vel_ground_enu_mps=vel,
-            sog_mps=np.hypot(vel[:, 0], vel[:, 1]), cog_enu_rad=np.arctan2(vel[:, 1], vel[:, 0]),
-            awa_rad=f[:, m.O_AWA].copy(), aws_mps=f[:, m.O_AWS].copy(), sail_rad=f[:, m.O_BOOM].copy(),
-            sheet_rad=self._sheet.copy(), rudder_rad=self.rudder_rad.copy(), true_wind_enu_mps=w.copy(),
-            current_enu_mps=c.copy(), accel_body_mps2=acc,
+            t_s=self.t_s, east_m=o[:, ob.C_E], north_m=o[:, ob.C_N], yaw_enu_rad=o[:, ob.C_YAW],
+            u_water_mps=o[:, ob.C_U], v_water_mps=o[:, ob.C_V], u_ground_mps=o[:, ob.C_UG],
+            v_ground_mps=o[:, ob.C_VG], r_radps=o[:, ob.C_R], heel_rad=o[:, ob.C_HEEL], p_radps=o[:, ob.C_P],
+            vel_ground_enu_mps=o[:, ob.C_VE:ob.C_VN + 1], sog_mps=o[:, ob.C_SOG], cog_enu_rad=o[:, ob.C_COG],
+            awa_rad=o[:, ob.C_AWA], aws_mps=o[:, ob.C_AWS], sail_rad=o[:, ob.C_SAIL], sheet_rad=o[:, ob.C_SHEET],
+            rudder_rad=o[:, ob.C_RUDDER], true_wind_enu_mps=o[:, ob.C_WE:ob.C_WN + 1],
+            current_enu_mps=o[:, ob.C_CE:ob.C_CN + 1], accel_body_mps2=o[:, ob.C_AX:ob.C_AY + 1],
         )

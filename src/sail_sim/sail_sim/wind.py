@@ -201,6 +201,17 @@ class GaussMarkovGusts:
         return (float(self._arr_s[k] * (1.0 - f) + self._arr_s[k + 1] * f),
                 float(self._arr_d[k] * (1.0 - f) + self._arr_d[k + 1] * f))
 
+    def grid_until(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """The speed (m/s) and direction (rad) grids, drawn far enough for :meth:`at` up to ``t_s``.
+
+        For compiled loops that interpolate the grid themselves (:func:`sail_sim.advance.rk4_advance`):
+        drawing further ahead changes no value (the grid is drawn chunk by chunk, in order).
+        """
+        k = int(max(t_s, 0.0) / self.grid_dt_s) + 1
+        if k + 1 >= self._arr_s.size:
+            self._extend_to(k)
+        return self._arr_s, self._arr_d
+
     def apply(self, t_s: float, wind_enu: np.ndarray) -> np.ndarray:
         """Add the gust to base wind vectors (N, 2) (see :func:`apply_gust`)."""
         gs, gd = self.at(t_s)

@@ -9,7 +9,9 @@ Discrete-event loop on the physics grid ``t_k = k * dt`` (the simulator's step):
 2. the pilot runs the tasks whose timestamps have passed (:meth:`sail_pilot.pilot.Pilot.run_due`),
    reading the newest unread readings and writing rudder and sheet commands;
 3. every ``trajectory_period_s`` a row goes to ``trajectory.csv`` and the run metrics are updated;
-4. the physics advances one step with the latched commands.
+4. the physics advances with the latched commands to the next step at which one of 1-3 is due, in one
+   compiled call (:meth:`sail_sim.simulator.Simulator.advance`, bit-identical to stepping one ``dt`` at a
+   time: nothing reads the physics and the commands do not change in between).
 
 Outputs in the run folder: ``trajectory.csv`` (:data:`~sail_bringup.engine.outputs.TRAJECTORY_COLUMNS`),
 ``events.csv`` (the pilot's events: ``waypoint``, ``tack``/``jibe`` commanded, ``mode``, ``watchdog``,
@@ -133,7 +135,8 @@ class _Run:
         traj_every = max(1, round(opts.trajectory_period_s / dt))
         suite_next = suite.next_event_s()
         pilot_next = pilot.next_due_s()
-        for k in range(n_steps + 1):
+        k = 0
+        while True:
             t = quantize_s(k * dt)  # the clock of the graph's lock-step: integer ns
             row_due = k % traj_every == 0 or k == n_steps
             out = None
@@ -155,7 +158,11 @@ class _Run:
                 break
             if latch.sail_set != sim.sail_set_target:  # as sim_node on /cmd/sail_set (no spinnaker: ignored)
                 sim.request_sail_set(latch.sail_set)
-            sim.step(latch.rudder_rad, latch.sheet_rad)
+            # nothing reads the physics and the commands stay latched until the next event: advance to it
+            # in one compiled call (bit-identical to one step at a time; it stops early on a divergence)
+            k_next = min(n_steps, (k // traj_every + 1) * traj_every,
+                         _first_step_due(suite_next, k, dt, 1e-9), _first_step_due(pilot_next, k, dt, 0.0))
+            k += sim.advance(k_next - k, latch.rudder_rad, latch.sheet_rad)
             guard.check()  # a diverging integration stops the run (DivergenceError, exit code 2)
             if bar is not None and k - self._bar_k >= PROGRESS_EVERY_STEPS:
                 bar.update((k - self._bar_k) * dt)
@@ -179,6 +186,21 @@ class _Run:
                 if t is not None]
         plot_vmg(vmg, d["t"], d["vmg"], d["sog"], vals, title)
         return {"track": track, "vmg": vmg}
+
+
+def _first_step_due(t_due_s: float, k: int, dt_s: float, slack_s: float) -> int:
+    """The first step index after ``k`` whose clock ``quantize_s(j dt)`` reaches ``t_due_s - slack_s``.
+
+    The same test the loop makes at each step (monotone in ``j``), started a little early and walked up.
+    """
+    from sail_msgs_py.msgconv import quantize_s
+
+    if not math.isfinite(t_due_s):
+        return sys.maxsize
+    j = max(k + 1, math.floor(t_due_s / dt_s) - 2)
+    while t_due_s > quantize_s(j * dt_s) + slack_s:
+        j += 1
+    return j
 
 
 def _progress(enabled: bool, total_s: float, name: str) -> Any:

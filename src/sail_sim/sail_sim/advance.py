@@ -1,0 +1,60 @@
+"""Multi-step kernel: advance a batch through many RK4 steps with constant commands in one compiled call.
+
+Between two events of an engine (a sensor sample, a pilot task, a trajectory row) the rudder and
+sheet commands are constant, so the engine need not return to Python after every ``dt``.
+:func:`rk4_advance` runs, ``n_steps`` times, exactly what one :meth:`sail_sim.simulator.Simulator.step`
+does on a constant-base environment: the gust of the step's start time (linear interpolation of the
+Gauss-Markov grid, :meth:`sail_sim.wind.GaussMarkovGusts.at`, then :func:`sail_sim.wind.apply_gust`),
+one :func:`sail_sim.integrator.rk4_step`, the clock ``t += dt`` and the end of a sail-set change; then
+the divergence bounds (:func:`sail_sim.divergence.first_out_of_bounds`). The same operations in the same
+order on the same IEEE doubles: the result is bit-identical to stepping one ``dt`` at a time.
+
+Frames and units as in :mod:`sail_sim.integrator` (ENU world, FLU body, SI, rad).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from sail_sim import kernel_cache
+from sail_sim.divergence import first_out_of_bounds
+from sail_sim.integrator import rk4_step
+from sail_sim.model import P_SET
+from sail_sim.wind import apply_gust
+
+kernel_cache.ensure_fresh()
+
+
+@njit(cache=True)
+def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd: np.ndarray, sheet_cmd: np.ndarray,
+                sheet: np.ndarray, wind_base: np.ndarray, gust_speed_mps: np.ndarray, gust_dir_rad: np.ndarray,
+                gust_dt_s: float, wind_buf: np.ndarray, current: np.ndarray, wave: np.ndarray, t: float, dt: float,
+                P: np.ndarray, scratch: np.ndarray, set_done_s: float, set_target: float, bounds: np.ndarray
+                ) -> tuple[int, float]:
+    """Advance ``state`` (N, NX) by up to ``n_steps`` RK4 steps of ``dt`` from time ``t``; returns (steps done, t).
+
+    ``wind_base`` (N, 2) is the ENU base wind (m/s); with a non-empty gust grid (``gust_speed_mps``,
+    ``gust_dir_rad`` on a ``gust_dt_s`` grid from t = 0, long enough for the last step) the gusted wind
+    goes to ``wind_buf`` each step. ``current`` (N, 2) ENU m/s, ``wave`` the wave vector. ``P[P_SET]``
+    becomes ``set_target`` once ``t >= set_done_s`` (a sail change is over). It stops after the first
+    step whose state leaves ``bounds`` (or is not finite), so the caller's guard reports that instant.
+    """
+    gusts = gust_speed_mps.size > 0
+    w = wind_base
+    for j in range(n_steps):
+        if gusts:  # GaussMarkovGusts.at(t): the same operations, in the same order
+            x = max(t, 0.0) / gust_dt_s
+            k = int(x)
+            f = x - k
+            gs = gust_speed_mps[k] * (1.0 - f) + gust_speed_mps[k + 1] * f
+            gd = gust_dir_rad[k] * (1.0 - f) + gust_dir_rad[k + 1] * f
+            apply_gust(wind_base, gs, gd, wind_buf)
+            w = wind_buf
+        rk4_step(state, rudder, rudder_cmd, sheet_cmd, sheet, w, current, wave, t, dt, P, scratch)
+        t = t + dt
+        if t >= set_done_s and P[P_SET] != set_target:
+            P[P_SET] = set_target
+        if first_out_of_bounds(state, bounds) >= 0:
+            return j + 1, t
+    return n_steps, t
