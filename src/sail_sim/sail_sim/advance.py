@@ -21,6 +21,7 @@ from sail_sim import kernel_cache
 from sail_sim.divergence import first_out_of_bounds
 from sail_sim.integrator import rk4_step
 from sail_sim.model import P_SET
+from sail_sim.observables import batch_outputs
 from sail_sim.wind import apply_gust
 
 kernel_cache.ensure_fresh()
@@ -30,8 +31,8 @@ kernel_cache.ensure_fresh()
 def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd: np.ndarray, sheet_cmd: np.ndarray,
                 sheet: np.ndarray, wind_base: np.ndarray, gust_speed_mps: np.ndarray, gust_dir_rad: np.ndarray,
                 gust_dt_s: float, wind_buf: np.ndarray, current: np.ndarray, wave: np.ndarray, t: float, dt: float,
-                P: np.ndarray, scratch: np.ndarray, set_done_s: float, set_target: float, bounds: np.ndarray
-                ) -> tuple[int, float]:
+                P: np.ndarray, scratch: np.ndarray, set_done_s: float, set_target: float, bounds: np.ndarray,
+                rec_t: np.ndarray, rec: np.ndarray) -> tuple[int, float]:
     """Advance ``state`` (N, NX) by up to ``n_steps`` RK4 steps of ``dt`` from time ``t``; returns (steps done, t).
 
     ``wind_base`` (N, 2) is the ENU base wind (m/s); with a non-empty gust grid (``gust_speed_mps``,
@@ -39,6 +40,9 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
     goes to ``wind_buf`` each step. ``current`` (N, 2) ENU m/s, ``wave`` the wave vector. ``P[P_SET]``
     becomes ``set_target`` once ``t >= set_done_s`` (a sail change is over). It stops after the first
     step whose state leaves ``bounds`` (or is not finite), so the caller's guard reports that instant.
+    With ``rec_t`` of length >= ``n_steps`` (else empty), the time after each step goes to ``rec_t[j]``
+    and the observables then (:func:`sail_sim.observables.batch_outputs`, the wind of that time) to
+    ``rec[j]`` (N, NO).
     """
     gusts = gust_speed_mps.size > 0
     w = wind_base
@@ -55,6 +59,18 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
         t = t + dt
         if t >= set_done_s and P[P_SET] != set_target:
             P[P_SET] = set_target
+        if rec_t.size > 0:
+            w_now = wind_base
+            if gusts:
+                x = max(t, 0.0) / gust_dt_s
+                k = int(x)
+                f = x - k
+                gs = gust_speed_mps[k] * (1.0 - f) + gust_speed_mps[k + 1] * f
+                gd = gust_dir_rad[k] * (1.0 - f) + gust_dir_rad[k + 1] * f
+                apply_gust(wind_base, gs, gd, wind_buf)
+                w_now = wind_buf
+            rec_t[j] = t
+            batch_outputs(state, rudder, sheet, w_now, current, wave, t, P, rec[j])
         if first_out_of_bounds(state, bounds) >= 0:
             return j + 1, t
     return n_steps, t

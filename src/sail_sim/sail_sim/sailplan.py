@@ -55,7 +55,10 @@ sec. 8.5), a per-boat state like the sail set.
 
 from __future__ import annotations
 
+import functools
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -91,9 +94,14 @@ SET_NAMES = ("upwind", "spinnaker", "main_only")
 N_SETS = 3
 
 
-def sail_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
+CURVES_PATH = Path(__file__).with_name("data") / "orc_curves.json"
+"""The resampled curves of :data:`ORC_TABLES` (:func:`pchip_curve`), stored so that start-up needs no scipy;
+rewritten by :func:`write_curves`, used only while its copy of the tables equals :data:`ORC_TABLES`."""
+
+
+def pchip_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
     """``(C_L, C_Dp)`` of one sail kind on AWA = 0, 1, ... 180 deg (PCHIP; outside the table: 0 lift, end drag)."""
-    from scipy.interpolate import PchipInterpolator  # scipy only when a boat's tables are built (start-up)
+    from scipy.interpolate import PchipInterpolator
 
     awa, cl, cd = (np.asarray(a, dtype=float) for a in ORC_TABLES[kind])
     x = np.arange(N_AWA, dtype=float)
@@ -102,6 +110,31 @@ def sail_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
     lift = np.where(np.isfinite(lift), lift, 0.0)
     drag = np.where(np.isfinite(drag), drag, np.where(x < awa[0], cd[0], cd[-1]))
     return lift, drag
+
+
+def write_curves(path: Path = CURVES_PATH) -> None:
+    """Store :func:`pchip_curve` of every kind with the tables it came from (JSON keeps every bit of a float)."""
+    data = {k: {"table": [list(a) for a in ORC_TABLES[k]], "lift": pchip_curve(k)[0].tolist(),
+                "drag": pchip_curve(k)[1].tolist()} for k in ORC_TABLES}
+    path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+
+
+@functools.cache
+def _stored_curves() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    try:
+        data = json.loads(CURVES_PATH.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return {k: (np.array(v["lift"], dtype=float), np.array(v["drag"], dtype=float)) for k, v in data.items()
+            if k in ORC_TABLES and tuple(tuple(a) for a in v["table"]) == ORC_TABLES[k]}
+
+
+def sail_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`pchip_curve` of ``kind``, from :data:`CURVES_PATH` when it holds these very tables."""
+    stored = _stored_curves().get(kind)
+    if stored is not None:
+        return stored[0].copy(), stored[1].copy()
+    return pchip_curve(kind)
 
 
 def set_tables(areas_m2: dict[str, float], k_lift: float, k_drag: float, k_spin: float

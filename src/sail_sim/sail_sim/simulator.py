@@ -37,6 +37,7 @@ from sail_sim.sailplan import SET_MAIN_ONLY, SET_SPINNAKER, SET_UPWIND
 from sail_sim.wind import ConstantWind, apply_gust
 
 _NO_GUSTS = np.zeros(0)
+_NO_RECORD = (np.zeros(0), np.zeros((0, 1, ob.NO)))
 
 
 @dataclass(frozen=True)
@@ -249,7 +250,8 @@ class Simulator:
         if self.t_s >= self._set_done_s and self._P[m.P_SET] != self._set_target:
             self._P[m.P_SET] = float(self._set_target)
 
-    def advance(self, n_steps: int, rudder_cmd_rad: np.ndarray | float, sheet_cmd_rad: np.ndarray | float) -> int:
+    def advance(self, n_steps: int, rudder_cmd_rad: np.ndarray | float, sheet_cmd_rad: np.ndarray | float,
+                record: tuple[np.ndarray, np.ndarray] | None = None) -> int:
         """``n_steps`` calls of :meth:`step` with these commands, in one compiled call when the environment allows.
 
         Bit-identical to stepping one ``dt`` at a time (:mod:`sail_sim.advance`). The compiled path
@@ -257,6 +259,8 @@ class Simulator:
         from a file; any other environment steps in Python. It stops after the first step whose state
         is not finite or out of the divergence bounds (:data:`sail_sim.divergence.BOUNDS`), so that a
         :class:`~sail_sim.divergence.DivergenceGuard` checked afterwards reports that instant.
+        With ``record = (t_s, rows)``, arrays of shapes (>= n_steps,) and (>= n_steps, N, NO), the time
+        and :meth:`outputs_array` after each step are written to ``t_s[j]`` and ``rows[j]``.
         Returns the number of steps done.
         """
         n = int(n_steps)
@@ -269,6 +273,9 @@ class Simulator:
                 and e.wave_field is None):
             for k in range(n):
                 self.step(self._cmd_r, self._cmd_s)
+                if record is not None:
+                    record[0][k] = self.t_s
+                    record[1][k] = self.outputs_array()
                 if first_out_of_bounds(self.state, BOUNDS) >= 0:
                     return k + 1
             return n
@@ -282,7 +289,8 @@ class Simulator:
             gdt = e.wind.gusts.grid_dt_s
         done, t = rk4_advance(n, self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet,
                               self._wind_base, gs, gd, gdt, self._wind_buf, self._cur_const, self._wave, self.t_s,
-                              self.dt_s, self._P, self._scratch, self._set_done_s, float(self._set_target), BOUNDS)
+                              self.dt_s, self._P, self._scratch, self._set_done_s, float(self._set_target), BOUNDS,
+                              *(record if record is not None else _NO_RECORD))
         self._steps += int(done)
         self.t_s = float(t)
         return int(done)
@@ -321,11 +329,16 @@ class Simulator:
         m.batch_forces(self.state, self.rudder_rad, self._sheet, w, c, self._wave, self.t_s, self._P, out)
         return out
 
-    def outputs(self) -> SimOutputs:
-        """The observable quantities of every boat now (see :class:`SimOutputs`), one compiled pass."""
+    def outputs_array(self) -> np.ndarray:
+        """:meth:`outputs` as one (N, NO) array, columns :data:`sail_sim.observables.OUTPUT_COLUMNS`."""
         w, c = self._env_now()
         o = np.empty((self.n, ob.NO))
         ob.batch_outputs(self.state, self.rudder_rad, self._sheet, w, c, self._wave, self.t_s, self._P, o)
+        return o
+
+    def outputs(self) -> SimOutputs:
+        """The observable quantities of every boat now (see :class:`SimOutputs`), one compiled pass."""
+        o = self.outputs_array()
         return SimOutputs(
             t_s=self.t_s, east_m=o[:, ob.C_E], north_m=o[:, ob.C_N], yaw_enu_rad=o[:, ob.C_YAW],
             u_water_mps=o[:, ob.C_U], v_water_mps=o[:, ob.C_V], u_ground_mps=o[:, ob.C_UG],

@@ -114,10 +114,26 @@ def plot_run(rows: list[dict[str, float]], path: Path, title: str) -> None:
     plt.close(fig)
 
 
+CHUNK_STEPS = 2000
+"""Steps advanced (and recorded) per compiled call of :meth:`sail_sim.simulator.Simulator.advance`."""
+_ROW = "%.6f," + ",".join(["%.9g"] * (len(CSV_COLUMNS) - 1)) + "\r\n"
+"""One CSV row (``t`` in microsecond-resolution seconds, the rest 9 significant digits), csv module line end."""
+
+
+def _columns() -> list[int]:
+    """The :data:`sail_sim.observables.OUTPUT_COLUMNS` index of each CSV column after ``t``."""
+    from sail_sim import observables as ob
+
+    names = {"u_mps": "u_water_mps", "v_mps": "v_water_mps"}
+    return [ob.OUTPUT_COLUMNS.index(names.get(c, c)) for c in CSV_COLUMNS[1:]]
+
+
 def run(args: argparse.Namespace) -> int:
+    import numpy as np
     from tqdm import tqdm
 
     from sail_msgs_py.frames import heading_deg_to_yaw_enu
+    from sail_sim import observables as ob
     from sail_sim.boat import load_boat
     from sail_sim.environment import environment_from_config
     from sail_sim.simulator import Simulator
@@ -135,25 +151,32 @@ def run(args: argparse.Namespace) -> int:
     rows: list[dict[str, float]] = []
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
+    cols = _columns()
+    rec_t = np.empty(min(n, CHUNK_STEPS))
+    rec = np.empty((rec_t.size, 1, ob.NO))
 
-    def row() -> dict[str, float]:
-        o = sim.outputs()
-        return {"t": o.t_s, "east_m": o.east_m[0], "north_m": o.north_m[0], "yaw_enu_rad": o.yaw_enu_rad[0],
-                "u_mps": o.u_water_mps[0], "v_mps": o.v_water_mps[0], "r_radps": o.r_radps[0],
-                "heel_rad": o.heel_rad[0], "sog_mps": o.sog_mps[0], "awa_rad": o.awa_rad[0],
-                "aws_mps": o.aws_mps[0], "sail_rad": o.sail_rad[0], "rudder_rad": o.rudder_rad[0]}
+    def emit(f: object, k: int, t: float, o: np.ndarray) -> None:
+        vals = [t, *o[cols].tolist()]
+        f.write(_ROW % tuple(vals))  # type: ignore[attr-defined]
+        if k % keep_every == 0 or k == n:
+            rows.append(dict(zip(CSV_COLUMNS, vals, strict=True)))
 
     with out.open("w", newline="", encoding="utf-8") as f:
-        wr = csv.writer(f)
-        wr.writerow(CSV_COLUMNS)
-        r = row()
-        for k in tqdm(range(n + 1), desc="open-loop", unit="step", disable=n < 20000, leave=False):
-            if k > 0:
-                sim.step(rudder, sheet)
-                r = row()
-            wr.writerow([f"{r[c]:.6f}" if c == "t" else f"{r[c]:.9g}" for c in CSV_COLUMNS])
-            if k % keep_every == 0 or k == n:
-                rows.append(r)
+        csv.writer(f).writerow(CSV_COLUMNS)
+        emit(f, 0, sim.t_s, sim.outputs_array()[0])
+        with tqdm(total=n, desc="open-loop", unit="step", disable=n < 20000, leave=False) as bar:
+            k = 0
+            while k < n:
+                m = min(CHUNK_STEPS, n - k)
+                done = sim.advance(m, rudder, sheet, (rec_t, rec))
+                for j in range(done):
+                    emit(f, k + j + 1, float(rec_t[j]), rec[j, 0])
+                k += done
+                bar.update(done)
+                if done < m:  # the state left the divergence bounds: say when and why, exit 2
+                    from sail_sim.divergence import DivergenceGuard
+
+                    DivergenceGuard(sim).check()
     last = rows[-1]
     print(f"{boat.name}: {n} steps of {args.dt} s; end at E {last['east_m']:.1f} m, N {last['north_m']:.1f} m, "
           f"u {last['u_mps']:.2f} m/s ({100 * last['u_mps'] / boat.hull_speed_mps:.0f} % of hull speed), "
