@@ -106,6 +106,11 @@ def _batch(x: np.ndarray | float, n: int, name: str) -> np.ndarray:
 class Simulator:
     """N boats of one design in one :class:`Environment`, stepped by fixed-step RK4 (default 0.05 s)."""
 
+    compiled_advance: bool = True
+    """:meth:`advance` in one compiled call when the environment allows; False: one :meth:`step` at a
+    time in Python (the reference the bit-identity tests compare with; engines then step one ``dt``
+    per event check too)."""
+
     def __init__(self, boat: BoatParams | ModelParams, env: Environment | None = None, n_boats: int = 1,
                  dt_s: float = 0.05) -> None:
         if not (isinstance(n_boats, int) and n_boats >= 1):
@@ -269,8 +274,8 @@ class Simulator:
         self._set_cmd(self._cmd_r, rudder_cmd_rad, "rudder_cmd_rad")
         self._set_cmd(self._cmd_s, sheet_cmd_rad, "sheet_cmd_rad")
         e = self.env
-        if not (isinstance(e.wind.base, ConstantWind) and isinstance(e.current, UniformCurrent)
-                and e.wave_field is None):
+        if not (self.compiled_advance and isinstance(e.wind.base, ConstantWind)
+                and isinstance(e.current, UniformCurrent) and e.wave_field is None):
             for k in range(n):
                 self.step(self._cmd_r, self._cmd_s)
                 if record is not None:

@@ -160,8 +160,10 @@ class _Run:
                 sim.request_sail_set(latch.sail_set)
             # nothing reads the physics and the commands stay latched until the next event: advance to it
             # in one compiled call (bit-identical to one step at a time; it stops early on a divergence)
-            k_next = min(n_steps, (k // traj_every + 1) * traj_every,
-                         _first_step_due(suite_next, k, dt, 1e-9), _first_step_due(pilot_next, k, dt, 0.0))
+            k_next = k + 1
+            if sim.compiled_advance:
+                k_next = min(n_steps, (k // traj_every + 1) * traj_every,
+                             _first_step_due(suite_next, k, dt, 1e-9), _first_step_due(pilot_next, k, dt, 0.0))
             k += sim.advance(k_next - k, latch.rudder_rad, latch.sheet_rad)
             guard.check()  # a diverging integration stops the run (DivergenceError, exit code 2)
             if bar is not None and k - self._bar_k >= PROGRESS_EVERY_STEPS:

@@ -1,0 +1,85 @@
+"""Simulator.advance (one compiled call for many steps) against Simulator.step one dt at a time: same bits."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sail_sim import observables as ob
+from sail_sim.boat import load_boat
+from sail_sim.divergence import DivergenceError, DivergenceGuard
+from sail_sim.environment import environment_from_config
+from sail_sim.sailplan import SET_SPINNAKER
+from sail_sim.simulator import Simulator
+
+ALL_FORCES = {
+    "wind": {"from_deg": 20.0, "speed_mps": 6.0,
+             "gusts": {"speed_sigma_mps": 0.8, "speed_tau_s": 20.0, "dir_sigma_deg": 8.0, "dir_tau_s": 60.0}},
+    "current": {"to_deg": 90.0, "speed_mps": 0.3},
+    "waves": {"height_m": 0.3, "period_s": 3.5, "from_deg": 10.0},
+}
+
+
+def _pair(cfg: dict, n_boats: int = 3) -> tuple[Simulator, Simulator]:
+    boat = load_boat("first_class_8")
+    sims = []
+    for _ in range(2):
+        s = Simulator(boat, environment_from_config(cfg, seed=5), n_boats=n_boats)
+        s.reset(yaw_enu_rad=np.linspace(-2.5, 2.5, n_boats), u_mps=2.0)
+        sims.append(s)
+    return sims[0], sims[1]
+
+
+@pytest.mark.parametrize("cfg", [ALL_FORCES, {"wind": {"from_deg": 200.0, "speed_mps": 4.0}}],
+                         ids=["gusts-current-waves", "constant-wind-calm"])
+def test_advance_equals_step_by_step_bit_for_bit(cfg: dict) -> None:
+    ref, fast = _pair(cfg)
+    segments = [(np.array([0.05, -0.1, 0.2]), 0.6), (-0.15, np.array([0.3, 0.8, 1.2])), (0.0, 1.2)] * 6
+    for i, (rud, sheet) in enumerate(segments):
+        n = 1 + 7 * i
+        if i == 4:  # a spinnaker hoist ends inside a later segment
+            assert ref.request_sail_set(SET_SPINNAKER) == fast.request_sail_set(SET_SPINNAKER)
+        for _ in range(n):
+            ref.step(rud, sheet)
+        assert fast.advance(n, rud, sheet) == n
+        assert fast.t_s == ref.t_s
+        assert fast.state.tobytes() == ref.state.tobytes(), i
+        assert fast.rudder_rad.tobytes() == ref.rudder_rad.tobytes()
+        assert fast.sail_set == ref.sail_set
+        assert fast.outputs_array().tobytes() == ref.outputs_array().tobytes()
+    assert ref.sail_set == SET_SPINNAKER and ref.t_s > 50.0
+
+
+def test_advance_records_the_outputs_after_each_step() -> None:
+    ref, fast = _pair(ALL_FORCES, 2)
+    n = 57
+    rec_t, rec = np.empty(n), np.empty((n, 2, ob.NO))
+    assert fast.advance(n, 0.1, 0.7, (rec_t, rec)) == n
+    for j in range(n):
+        ref.step(0.1, 0.7)
+        assert rec_t[j] == ref.t_s
+        assert rec[j].tobytes() == ref.outputs_array().tobytes(), j
+    o = ref.outputs()
+    assert o.sog_mps[1] == rec[-1, 1, ob.C_SOG] and o.cog_enu_rad[0] == rec[-1, 0, ob.C_COG]
+    assert math.isclose(o.sog_mps[0], math.hypot(*o.vel_ground_enu_mps[0]))
+
+
+def test_advance_stops_at_the_first_diverged_step_like_the_guard() -> None:
+    boat = load_boat("first_class_8")
+    env = {"wind": {"from_deg": 0.0, "speed_mps": 30.0}}
+    ref = Simulator(boat, environment_from_config(env, seed=1), dt_s=1.0)
+    fast = Simulator(boat, environment_from_config(env, seed=1), dt_s=1.0)
+    for s in (ref, fast):
+        s.reset(u_mps=40.0, r_radps=3.0)
+    k_ref = 0
+    with pytest.raises(DivergenceError) as e_ref:
+        for k_ref in range(1, 10_000):  # noqa: B007
+            ref.step(0.5, 1.5)
+            DivergenceGuard(ref).check()
+    done = fast.advance(10_000, 0.5, 1.5)
+    assert done == k_ref < 10_000
+    with pytest.raises(DivergenceError) as e_fast:
+        DivergenceGuard(fast).check()
+    assert str(e_fast.value) == str(e_ref.value)
