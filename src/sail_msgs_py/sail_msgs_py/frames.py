@@ -119,6 +119,13 @@ def quaternion_from_rpy(roll: Num, pitch: Num, yaw: Num) -> tuple[Num, Num, Num,
 
     The rotation is R = Rz(yaw) Ry(pitch) Rx(roll), as tf2's ``setRPY``.
     """
+    if isinstance(roll, float) and isinstance(pitch, float) and isinstance(yaw, float):  # scalars: math, same bits
+        r, p, y = roll / 2.0, pitch / 2.0, yaw / 2.0
+        cr, sr = math.cos(r), math.sin(r)
+        cp, sp = math.cos(p), math.sin(p)
+        cy, sy = math.cos(y), math.sin(y)
+        return (float(sr * cp * cy - cr * sp * sy), float(cr * sp * cy + sr * cp * sy),
+                float(cr * cp * sy - sr * sp * cy), float(cr * cp * cy + sr * sp * sy))
     r = np.asarray(roll, dtype=float) / 2.0
     p = np.asarray(pitch, dtype=float) / 2.0
     y = np.asarray(yaw, dtype=float) / 2.0
@@ -137,6 +144,8 @@ def rpy_from_quaternion(x: Num, y: Num, z: Num, w: Num) -> tuple[Num, Num, Num]:
 
     The quaternion need not be normalised. Pitch is clamped to [-pi/2, pi/2].
     """
+    if isinstance(x, float) and isinstance(y, float) and isinstance(z, float) and isinstance(w, float):
+        return _rpy_scalar(float(x), float(y), float(z), float(w))
     qx, qy, qz, qw = (np.asarray(v, dtype=float) for v in (x, y, z, w))
     n = np.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
     qx, qy, qz, qw = qx / n, qy / n, qz / n, qw / n
@@ -144,6 +153,17 @@ def rpy_from_quaternion(x: Num, y: Num, z: Num, w: Num) -> tuple[Num, Num, Num]:
     pitch = np.arcsin(np.clip(2.0 * (qw * qy - qz * qx), -1.0, 1.0))
     yaw = np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
     return _out(roll), _out(pitch), _out(yaw)  # type: ignore[return-value]
+
+
+def _rpy_scalar(qx: float, qy: float, qz: float, qw: float) -> tuple[float, float, float]:
+    """:func:`rpy_from_quaternion` of Python floats with :mod:`math` (the same IEEE operations, ~10x cheaper)."""
+    n = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+    qx, qy, qz, qw = qx / n, qy / n, qz / n, qw / n
+    roll = math.atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
+    sp = 2.0 * (qw * qy - qz * qx)
+    pitch = math.asin(-1.0 if sp < -1.0 else 1.0 if sp > 1.0 else sp) if sp == sp else math.nan
+    yaw = math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+    return roll, pitch, yaw
 
 
 def knots_to_mps(kn: Num) -> Num:

@@ -135,6 +135,7 @@ class _Run:
         traj_every = max(1, round(opts.trajectory_period_s / dt))
         suite_next = suite.next_event_s()
         pilot_next = pilot.next_due_s()
+        k_suite = k_pilot = -1  # the steps at which suite_next and pilot_next fall due (-1: not known yet)
         k = 0
         while True:
             t = quantize_s(k * dt)  # the clock of the graph's lock-step: integer ns
@@ -146,9 +147,11 @@ class _Run:
                 port.push(*(None if r is None else through_wire(r)
                             for r in suite.sample(truth_from_sim_outputs(out, 0, t))))
                 suite_next = suite.next_event_s()
+                k_suite = -1
             if pilot_next <= t:
                 pilot.run_due(t)
                 pilot_next = pilot.next_due_s()
+                k_pilot = -1
                 self._drain()
             done = pilot.done and opts.stop_when_done
             if row_due or done:
@@ -162,8 +165,11 @@ class _Run:
             # in one compiled call (bit-identical to one step at a time; it stops early on a divergence)
             k_next = k + 1
             if sim.compiled_advance:
-                k_next = min(n_steps, (k // traj_every + 1) * traj_every,
-                             _first_step_due(suite_next, k, dt, 1e-9), _first_step_due(pilot_next, k, dt, 0.0))
+                if k_suite <= k:
+                    k_suite = _first_step_due(suite_next, k, dt, 1e-9)
+                if k_pilot <= k:
+                    k_pilot = _first_step_due(pilot_next, k, dt, 0.0)
+                k_next = min(n_steps, (k // traj_every + 1) * traj_every, k_suite, k_pilot)
             k += sim.advance(k_next - k, latch.rudder_rad, latch.sheet_rad)
             guard.check()  # a diverging integration stops the run (DivergenceError, exit code 2)
             if bar is not None and k - self._bar_k >= PROGRESS_EVERY_STEPS:
