@@ -83,3 +83,12 @@ def tiny_mission(duration_s: float = 1000.0) -> dict:
         "duration_s": duration_s,
         "seed": 0,
     }
+
+
+def pid_after(delay_s: float) -> int:
+    """Sleep ``delay_s`` and return this process's id (which worker ran it)."""
+    import os
+    import time
+
+    time.sleep(delay_s)
+    return os.getpid()

@@ -132,3 +132,20 @@ def test_a_worker_that_dies_fails_only_its_own_run(base: Path, tmp_path: Path) -
     status = {r["seed"]: (r["status"], r["error"]) for r in _read(res.files["results"])}
     assert status["66"][0] == "failed" and "worker process died while running it" in status["66"][1]
     assert [status[s] for s in ("1", "2", "3")] == [("ok", "")] * 3
+
+
+def test_a_second_batch_reuses_the_live_workers() -> None:
+    import os
+
+    from sail_bringup.sweep.executors import run_local, shutdown_pools
+
+    shutdown_pools()
+    first = {pid for _, pid, err in run_local(sweep_fakes.pid_after, [0.2] * 4, jobs=2) if err is None}
+    second = {pid for _, pid, err in run_local(sweep_fakes.pid_after, [0.2] * 4, jobs=2) if err is None}
+    assert first and os.getpid() not in first
+    assert second <= first  # the same processes: no new spawn, no second start-up
+    shutdown_pools()
+    third = {pid for _, pid, err in run_local(sweep_fakes.pid_after, [0.2] * 2, jobs=2) if err is None}
+    assert not third & first  # after shutdown_pools, fresh processes
+    shutdown_pools()
+

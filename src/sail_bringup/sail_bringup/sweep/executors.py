@@ -7,17 +7,22 @@ is the text of what killed it (a dead worker, a lost connection). Executors are 
 
 - ``local``: ``--jobs 1`` runs in this process; ``--jobs N`` uses a
   :class:`concurrent.futures.ProcessPoolExecutor` with N ``spawn``-ed processes (no fork of a process
-  that may hold threads). When a worker dies without a Python error (a crash, a signal, out of
-  memory) the pool breaks and every run in flight is lost: those runs are then retried one per
-  process, so that only the run that kills its process is reported failed.
+  that may hold threads). The pool stays alive for the rest of this process (:func:`worker_pool`): a
+  second sweep (a second batch of an optimiser or a calibration) reuses its workers, whose imports
+  and loaded numba kernels are already paid; :func:`shutdown_pools` ends them (also at exit). When a
+  worker dies without a Python error (a crash, a signal, out of memory) the pool breaks and every run
+  in flight is lost: those runs are then retried one per process, so that only the run that kills its
+  process is reported failed.
 - ``dask``: ``dask.distributed.Client(ADDR)`` on an existing scheduler. The workers must have sailbot
   installed and see the output folder at the same path (a shared file system).
 """
 
 from __future__ import annotations
 
+import atexit
 import concurrent.futures as cf
 import multiprocessing
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
@@ -44,7 +49,7 @@ def run_local(fn: Callable[[Any], Any], payloads: Sequence[Any], jobs: int = 1,
     pending = dict(enumerate(payloads))
     broken = yield from _pool_round(fn, pending, jobs)
     for i in broken:  # a worker died (os._exit, a signal, out of memory): find the culprit, one run per process
-        again = yield from _pool_round(fn, {i: pending[i]}, 1)
+        again = yield from _pool_round(fn, {i: pending[i]}, 1, keep=False)
         if again:
             yield i, None, ("worker process died while running it (crash, signal or out of memory; "
                             "no Python error to report)")
@@ -54,10 +59,42 @@ def _spawn_pool(workers: int) -> cf.ProcessPoolExecutor:
     return cf.ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
 
 
-def _pool_round(fn: Callable[[Any], Any], pending: dict[int, Any], jobs: int) -> Iterator[Outcome]:
-    """Run ``pending`` in one pool, yielding outcomes; returns the indices lost to a broken pool."""
-    pool = _spawn_pool(min(jobs, max(1, len(pending))))
+_POOLS: dict[tuple[int, tuple[str, ...]], cf.ProcessPoolExecutor] = {}
+
+
+def worker_pool(workers: int) -> cf.ProcessPoolExecutor:
+    """The live pool of ``workers`` spawned processes, created on first use and kept for later batches.
+
+    Spawned workers import with the ``sys.path`` of their start, so a changed ``sys.path`` (or another
+    size) gets a new pool; only one is kept.
+    """
+    key = (workers, tuple(sys.path))
+    pool = _POOLS.get(key)
+    if pool is None:
+        shutdown_pools()
+        pool = _POOLS[key] = _spawn_pool(workers)
+    return pool
+
+
+def shutdown_pools() -> None:
+    """End every kept worker pool (their processes exit); the next batch spawns new ones."""
+    while _POOLS:
+        _, pool = _POOLS.popitem()
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+atexit.register(shutdown_pools)
+
+
+def _pool_round(fn: Callable[[Any], Any], pending: dict[int, Any], jobs: int, keep: bool = True
+                ) -> Iterator[Outcome]:
+    """Run ``pending`` in a pool, yielding outcomes; returns the indices lost to a broken pool.
+
+    With ``keep`` the pool is :func:`worker_pool` (left alive unless it broke), else a private one.
+    """
+    pool = worker_pool(jobs) if keep else _spawn_pool(min(jobs, max(1, len(pending))))
     broken: list[int] = []
+    finished = False
     try:
         futures = {pool.submit(fn, p): i for i, p in pending.items()}
         for fut in cf.as_completed(futures):
@@ -68,9 +105,18 @@ def _pool_round(fn: Callable[[Any], Any], pending: dict[int, Any], jobs: int) ->
                 yield futures[fut], None, f"worker failed: {type(exc).__name__}: {exc}"
             else:
                 yield futures[fut], fut.result(), None
+        finished = True
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        if broken or not keep or not finished:  # broken, private, or abandoned with runs in flight
+            _drop(pool)
     return sorted(broken)
+
+
+def _drop(pool: cf.ProcessPoolExecutor) -> None:
+    for k, p in list(_POOLS.items()):
+        if p is pool:
+            del _POOLS[k]
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run_dask(fn: Callable[[Any], Any], payloads: Sequence[Any], jobs: int = 1,
