@@ -61,6 +61,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", default="1-8", help="seeds (default 1-8: 5 settings x 8 seeds = 40 runs)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--jobs", type=int, nargs="+", default=[1, 2], help="job counts to time (default 1 2)")
+    p.add_argument("--batches", type=int, default=2,
+                   help="batches timed per job count (default 2: the second reuses the live worker pool)")
     p.add_argument("--no-warmup", action="store_true",
                    help="skip the untimed 10 s run that imports and JIT-compiles the engine in this process first")
     args = p.parse_args(argv)
@@ -75,18 +77,30 @@ def main(argv: list[str] | None = None) -> int:
             warm = with_seeds(exp, exp.seeds[:1])
             run_sweep(warm, Path(tmp) / "warmup", SweepOptions(jobs=1, overrides=[*args.overrides, "duration_s=10"],
                                                                plots=False, progress=False))
+        from sail_bringup.sweep.executors import shutdown_pools
+
         for jobs in args.jobs:
-            c0, l0, t0 = _cpu_s(), os.getloadavg()[0], time.perf_counter()
-            res = run_sweep(exp, Path(tmp) / f"j{jobs}", SweepOptions(jobs=jobs, overrides=args.overrides,
-                                                                       plots=False, progress=True))
-            walls[jobs] = time.perf_counter() - t0
+            c0 = _cpu_s()
+            batch_walls = []
+            for batch in range(args.batches):
+                l0, t0 = os.getloadavg()[0], time.perf_counter()
+                res = run_sweep(exp, Path(tmp) / f"j{jobs}b{batch}",
+                                SweepOptions(jobs=jobs, overrides=args.overrides, plots=False, progress=True))
+                wall = time.perf_counter() - t0
+                batch_walls.append(wall)
+                texts.setdefault(jobs, res.files["results"].read_bytes())
+                same = res.files["results"].read_bytes() == texts[jobs]
+                sim = sum(r.get("sim_time_s", 0.0) or 0.0 for r in res.records.values() if r.get("status") == "ok")
+                print(f"--jobs {jobs} batch {batch + 1}: {wall:.1f} s wall for {len(res.runs)} runs "
+                      f"({res.n_failed} failed), {wall / len(res.runs):.2f} s/run, {sim:.0f} s simulated "
+                      f"({sim / wall:.0f}x real time overall); results.csv as batch 1: {same}; load average "
+                      f"{l0:.2f} -> {os.getloadavg()[0]:.2f}" + (" (the same live workers: no start-up)"
+                                                                 if batch and jobs > 1 else ""), flush=True)
+            shutdown_pools()  # the workers exit, so their CPU time is counted
+            walls[jobs] = batch_walls[0]
             cpu = _cpu_s() - c0
-            texts[jobs] = res.files["results"].read_bytes()
-            sim = sum(r.get("sim_time_s", 0.0) or 0.0 for r in res.records.values() if r.get("status") == "ok")
-            print(f"--jobs {jobs}: {walls[jobs]:.1f} s wall for {len(res.runs)} runs ({res.n_failed} failed), "
-                  f"{walls[jobs] / len(res.runs):.2f} s/run, {sim:.0f} s simulated "
-                  f"({sim / walls[jobs]:.0f}x real time overall); CPU {cpu:.1f} s (this process and its workers), "
-                  f"CPU/wall {cpu / walls[jobs]:.2f}; load average {l0:.2f} -> {os.getloadavg()[0]:.2f}", flush=True)
+            print(f"--jobs {jobs}: CPU {cpu:.1f} s over {args.batches} batch(es) (this process and its workers), "
+                  f"CPU/wall {cpu / sum(batch_walls):.2f}", flush=True)
     one, two = control_ratio()
     print(f"control (8 x 0.5 s of pure CPU): 1 process {one:.1f} s, 2 processes {two:.1f} s, ratio {two / one:.3f} "
           f"(what this machine allows right now; ~0.5 on an idle 2-core machine)")

@@ -142,7 +142,8 @@ def _fin(P: np.ndarray, o: int, cos_te: float, sin_te: float, c: float, s: float
 
 
 @njit(cache=True, inline="always")
-def _hull(P: np.ndarray, u: float, v: float, r: float, heel: float, p: float, c0: float, s0: float, kx: float,
+def _hull(P: np.ndarray, u: float, v: float, r: float, heel: float, cos_heel: float, p: float, c0: float, s0: float,
+          kx: float,
           vamp: float, dbx: float, dby: float, wave_omega: float
           ) -> tuple[float, float, float, float, float, float, float]:
     """Hull ``(X, Y, N, K)`` and Froude-Krylov wave ``(X_w, Y_w, N_w)``, body axes.
@@ -205,7 +206,7 @@ def _hull(P: np.ndarray, u: float, v: float, r: float, heel: float, p: float, c0
     hx = -res * (1.0 if uh > 0.0 else -1.0 if uh < 0.0 else 0.0) - P[P_DU] * u
     hk = righting_moment_nm(heel, P[P_M] - P[P_CREWM], P[P_GM]) - P[P_DP] * p
     if P[P_CREWM] > 0.0:  # crew on the windward rail: lever arm cos(phi), side follows the heel
-        hk -= P[P_CREWM] * G_MPS2 * P[P_CREWARM] * math.cos(heel) * math.tanh(heel / CREW_SWITCH_RAD)
+        hk -= P[P_CREWM] * G_MPS2 * P[P_CREWARM] * cos_heel * math.tanh(heel / CREW_SWITCH_RAD)
     return hx, hy - P[P_DV] * v, hn - P[P_DR] * r, hk, wxf, wyf, wnf
 
 
@@ -234,10 +235,21 @@ def forces_one(
     the whole breakdown of :data:`FORCE_NAMES` is written. ``wdf`` is
     :func:`wave_depth_factors`.
     """
-    cy = math.cos(yaw)
-    sy = math.sin(yaw)
-    c = math.cos(heel)
-    s = math.sin(heel)
+    forces_cs(east, north, math.cos(yaw), math.sin(yaw), u, v, r, heel, math.cos(heel), math.sin(heel), p,
+              cos_r, sin_r, sheet_lim, cos_s, sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, full, out)
+
+
+@njit(cache=True, inline="always")
+def forces_cs(
+    east: float, north: float, cy: float, sy: float, u: float, v: float, r: float, heel: float, c: float, s: float,
+    p: float, cos_r: float, sin_r: float, sheet_lim: float, cos_s: float, sin_s: float,
+    wind_e: float, wind_n: float, cur_e: float, cur_n: float,
+    wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray, full: bool, out: np.ndarray,
+) -> None:
+    """:func:`forces_one` with the yaw's (``cy, sy``) and the heel's (``c, s``) cosine and sine given.
+
+    For callers that need them too (:func:`deriv_one`): each is computed once per evaluation.
+    """
     # true wind and current in body axes
     wx = cy * wind_e + sy * wind_n
     wy = -sy * wind_e + cy * wind_n
@@ -290,7 +302,7 @@ def forces_one(
     # --- hull and waves
     c0 = math.cos(ph0) if wave[0] != 0.0 else 1.0
     s0 = math.sin(ph0) if wave[0] != 0.0 else 0.0
-    hX, hY, hN, hK, wX, wY, wN = _hull(P, u, v, r, heel, p, c0, s0, kx, amp_om * wdf[2], dbx, dby, w_om)
+    hX, hY, hN, hK, wX, wY, wN = _hull(P, u, v, r, heel, c, p, c0, s0, kx, amp_om * wdf[2], dbx, dby, w_om)
     out[0] = sX + kX + rX + hX + wX
     out[1] = sY + kY + rY + hY + wY
     out[2] = sN + kN + rN + hN + wN
@@ -318,15 +330,16 @@ def deriv_one(x: np.ndarray, cos_r: float, sin_r: float, sheet_lim: float, cos_s
 
     The controls are :func:`controls` of the rudder angle and sheet limit.
     """
-    forces_one(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], cos_r, sin_r, sheet_lim, cos_s, sin_s,
-               wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, False, fbuf)
+    cy = math.cos(x[IYAW])
+    sy = math.sin(x[IYAW])
+    heel = x[IPHI]
+    forces_cs(x[IE], x[IN], cy, sy, x[IU], x[IV], x[IR], heel, math.cos(heel), math.sin(heel), x[IP], cos_r, sin_r,
+              sheet_lim, cos_s, sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, False, fbuf)
     u = x[IU]
     v = x[IV]
     r = x[IR]
     m11 = P[P_M11]
     m22 = P[P_M22]
-    cy = math.cos(x[IYAW])
-    sy = math.sin(x[IYAW])
     dx[IE] = cy * u - sy * v + cur_e
     dx[IN] = sy * u + cy * v + cur_n
     dx[IYAW] = r

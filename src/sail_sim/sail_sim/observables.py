@@ -1,6 +1,6 @@
 """What the simulator shows, for a whole batch in one compiled pass (:meth:`sail_sim.simulator.Simulator.outputs`).
 
-:func:`batch_outputs` evaluates the full force breakdown once per boat (:func:`sail_sim.model.forces_one`)
+:func:`batch_outputs` evaluates the full force breakdown once per boat (:func:`sail_sim.model.forces_cs`)
 and, from its totals, the state derivative the way :func:`sail_sim.model.deriv_one` does, then the
 observables: velocity over ground (ENU and body), speed and course over ground, the kinematic
 acceleration in body axes, apparent wind, boom, sheet, rudder, true wind and current. The same
@@ -33,7 +33,7 @@ from sail_sim.model import (
     P_M11,
     P_M22,
     controls,
-    forces_one,
+    forces_cs,
     wave_depth_factors,
 )
 
@@ -65,13 +65,14 @@ def batch_outputs(state: np.ndarray, rudder: np.ndarray, sheet: np.ndarray, wind
         wn = wind[i, 1]
         ce = current[i, 0]
         cn = current[i, 1]
-        forces_one(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], cr, sr, sl, cs, ss,
-                   we, wn, ce, cn, wave, wdf, t, P, True, fbuf)
+        cy = math.cos(x[IYAW])
+        sy = math.sin(x[IYAW])
+        heel = x[IPHI]
+        forces_cs(x[IE], x[IN], cy, sy, x[IU], x[IV], x[IR], heel, math.cos(heel), math.sin(heel), x[IP], cr, sr, sl,
+                  cs, ss, we, wn, ce, cn, wave, wdf, t, P, True, fbuf)
         u = x[IU]
         v = x[IV]
         r = x[IR]
-        cy = math.cos(x[IYAW])
-        sy = math.sin(x[IYAW])
         de = cy * u - sy * v + ce  # as deriv_one
         dn = sy * u + cy * v + cn
         du = (fbuf[0] + m22 * v * r) / m11
