@@ -1,8 +1,8 @@
 """The arithmetic of the force model and what it costs on this machine: the benches' "limit" columns.
 
 - :func:`op_counts`: the floating-point operations of one force-and-derivative evaluation, counted in
-  the LLVM IR numba compiled for :func:`sail_sim.model.batch_derivatives` (one boat: the controls'
-  trigonometry, the depth factors, :func:`~sail_sim.model.deriv_one`): basic operations (``fadd``,
+  the LLVM IR numba compiles for :func:`sail_sim.model.deriv_one` (one boat, one RK4 stage; wind, current
+  and waves on): basic operations (``fadd``,
   ``fsub``, ``fmul``, ``fdiv``, ``fneg``) and calls of the math library (``sin``, ``atan2``, ...). It
   is a static count over every branch, so it is more than one evaluation executes (the sail's
   thin-wing branch, unused by an ORC sail plan, is in it): the limit it gives is generous.
@@ -30,15 +30,25 @@ CALLS = {"llvm.sin.f64": "sin", "llvm.cos.f64": "cos", "atan2": "atan2", "llvm.s
          "llvm.pow.f64": "pow", "cosh": "cosh", "sinh": "sinh"}
 
 
+def _stage(x: np.ndarray, cr: float, sr: float, sl: float, cs: float, ss: float, wave: np.ndarray,
+           wdf: np.ndarray, P: np.ndarray, fbuf: np.ndarray, dx: np.ndarray) -> None:
+    from sail_sim.model import deriv_one
+
+    deriv_one(x, cr, sr, sl, cs, ss, 1.0, 2.0, 0.1, 0.2, wave, wdf, 0.0, P, fbuf, dx)
+
+
 def op_counts(P: np.ndarray) -> tuple[int, Counter[str]]:
-    """(basic operations, math calls by name) of one boat's evaluation in ``batch_derivatives``'s IR."""
+    """(basic operations, math calls by name) of one evaluation (:func:`sail_sim.model.deriv_one`) in its IR.
+
+    One RK4 stage's work for one boat; the per-step controls (4 trig calls) and the per-batch wave depth
+    factors are left out.
+    """
     from sail_sim import model as m
 
-    fresh = njit(cache=False)(m.batch_derivatives.py_func)  # cached code has no IR to inspect: compile it here
-    s = np.zeros((1, m.NX))
-    s[0, m.IU] = 2.0
-    out = np.empty((1, m.NX))
-    fresh(s, np.zeros(1), np.full(1, 0.5), np.ones((1, 2)), np.zeros((1, 2)), np.zeros(8), 0.0, P, out)
+    fresh = njit(cache=False)(_stage)  # cached kernels keep no IR to inspect: compile one here
+    x = np.zeros(m.NX)
+    x[m.IU] = 2.0
+    fresh(x, 1.0, 0.0, 0.5, 0.9, 0.4, np.zeros(8), np.ones(3), P, np.zeros(m.NF), np.zeros(m.NX))
     ir = "\n".join(fresh.inspect_llvm().values())
     basic = sum(len(re.findall(rf"= {op}\b", ir)) for op in BASIC)
     calls: Counter[str] = Counter()

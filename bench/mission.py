@@ -1,8 +1,10 @@
 """Benchmark the in-process engine: real-time factor of the default mission, peak RSS of a 24-hour leg.
 
-Prints figures and ratios (no assertions). Goals (issue 5): at least 1,000x real time on the default
-mission (the 1823 s course in under 2 s of wall time), and under 300 MB peak RSS for 24 simulated
-hours of ``microtransat_leg`` (the trajectory is streamed to disk, not held in memory).
+Prints figures and ratios (no assertions). Goals: at least 5,000x real time on the default mission
+(issue 18; 1,000x in issue 5), and under 300 MB peak RSS for 24 simulated hours of ``microtransat_leg``
+(the trajectory is streamed to disk, not held in memory). Beside the real-time factor, the fraction
+of the limit: the mission's real-time factor (CPU) against the bare single-boat kernel's on the same
+boat and environment (``Simulator.advance`` of many steps in one call, nothing read in between).
 
 Usage: ``.venv/bin/python bench/mission.py [--hours H] [--skip-rss]``
 """
@@ -19,7 +21,7 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-RTF_GOAL = 1000.0
+RTF_GOAL = 5000.0
 RSS_GOAL_MB = 300.0
 
 
@@ -51,7 +53,27 @@ def real_time_factor(repeats: int = 3) -> None:
     cpu = min(cpus)
     print(f"  CPU time of a whole run (setup, loop, files): best {cpu:.3f} s -> {sim_s / cpu:,.0f}x simulated "
           f"per CPU second (less sensitive to other load on the machine; load average now "
-          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; goal {RTF_GOAL:,.0f}x: "
+          f"{'met' if sim_s / cpu >= RTF_GOAL else 'NOT met'})")
+    kern = kernel_rtf(mission, sim_s)
+    print(f"  bare single-boat kernel, same boat and environment: {kern:,.0f}x real time per CPU second; "
+          f"the mission reaches {sim_s / cpu / kern:.0%} of it (the rest: sensors, pilot, rows, files)")
+
+
+def kernel_rtf(mission: object, sim_s: float) -> float:
+    """Simulated seconds per CPU second of the mission's simulator alone, advanced in 2,000-step calls."""
+    from sail_bringup.engine.world import build_world
+
+    sim = build_world(mission).sim  # type: ignore[arg-type]
+    n = round(sim_s / sim.dt_s)
+    sim.advance(2, 0.0, 0.6)
+    best = float("inf")
+    for _ in range(3):
+        c0, k = time.process_time(), 0
+        while k < n:
+            k += sim.advance(min(2000, n - k), 0.02, 0.6)
+        best = min(best, time.process_time() - c0)
+    return n * sim.dt_s / best
 
 
 def peak_rss(hours: float) -> None:

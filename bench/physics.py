@@ -3,8 +3,12 @@
 - start-up: numba compile time of the kernels, cold (empty cache) and warm (cache=True);
 - one boat, all forces on (gusts, current, waves, heel), dt 0.05 s: microseconds per
   ``Simulator.step`` and the real-time factor (goal: >= 2,000x, i.e. <= 25 us/step);
-- N boats in one batch (default 1,000): boat-steps per second (goal: >= 1e6), through
-  ``Simulator.step`` and through the bare RK4 kernel.
+- N boats in one batch (default 1,000): boat-steps per second (goal: >= 2e6, issue 18), through
+  ``Simulator.step``, through ``Simulator.advance`` (many steps in one compiled call) and through the
+  bare RK4 kernel;
+- the fraction of the limit: the kernel's CPU cost per boat-step against the cost of its arithmetic
+  (``bench/arith.py``: the FP operations and math calls of one evaluation in the compiled IR, at what
+  they cost on this machine, times 4 RK4 stages).
 
 Usage: ``.venv/bin/python bench/physics.py [--boats 1000] [--seconds 3]``. The machine
 is shared: the CPU-time figures are less sensitive to other load than the wall-clock ones.
@@ -28,7 +32,7 @@ ALL_FORCES = {
     "waves": {"height_m": 0.3, "period_s": 3.5, "from_deg": 10.0},
 }
 GOAL_US_PER_STEP = 25.0
-GOAL_BOAT_STEPS = 1e6
+GOAL_BOAT_STEPS = 2e6
 STARTUP = (
     "import time; t0 = time.perf_counter(); "
     "from sail_sim.boat import load_boat; from sail_sim.simulator import Simulator; "
@@ -118,6 +122,38 @@ def main() -> int:
         print(f"  {n} boats: {kern * 1e3:7.3f} ms/step  -> {n / kern:10.3g} boat-steps/s (bare RK4 kernel, "
               f"{label}); CPU time {n / kcpu:.3g} boat-steps/s")
     print(f"  per boat-step (calm, CPU) {kcpu / n * 1e9:.0f} ns = 4 force evaluations of {kcpu / n / 4 * 1e9:.0f} ns")
+
+    # many steps in one compiled call (what the engines use between events), all forces, CPU time
+    sim.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)
+    rng = np.random.default_rng(0)
+    rud, she = rng.uniform(-0.1, 0.1, n), rng.uniform(0.3, 1.2, n)
+    sim.advance(2, rud, she)
+    k, c0, t0 = 0, time.process_time(), time.perf_counter()
+    while time.perf_counter() - t0 < args.seconds:
+        k += sim.advance(20, rud, she)
+    adv_cpu = (time.process_time() - c0) / k
+    bs = n / adv_cpu
+    print(f"  {n} boats: {n / ((time.perf_counter() - t0) / k):10.3g} boat-steps/s wall, {bs:.3g} CPU "
+          f"(Simulator.advance, 20 steps a call, all forces; goal >= {GOAL_BOAT_STEPS:.0e}: ratio "
+          f"{bs / GOAL_BOAT_STEPS:.2f}, {'met' if bs >= GOAL_BOAT_STEPS else 'NOT met'})")
+    one = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=1, dt_s=0.05)
+    one.reset(u_mps=2.0)
+    one.advance(2, 0.05, 0.6)
+    k, c0, t0 = 0, time.process_time(), time.perf_counter()
+    while time.perf_counter() - t0 < args.seconds:
+        k += one.advance(2000, 0.05, 0.6)
+    one_cpu = (time.process_time() - c0) / k
+    print(f"  1 boat:     {one_cpu * 1e6:7.2f} us/step CPU (Simulator.advance, 2000 steps a call) -> "
+          f"{0.05 / one_cpu:,.0f}x real time: the bare single-boat kernel bench/mission.py compares with")
+
+    import arith
+
+    limit_ns, account = arith.limit_ns_per_boat_step(sim.params.P)
+    got_ns = adv_cpu / n * 1e9
+    print(f"  limit: {account}")
+    print(f"  kernel {got_ns:.0f} ns of CPU per boat-step (1,000 boats, all forces) against its arithmetic "
+          f"{limit_ns:.0f} ns: {limit_ns / got_ns:.0%} of the limit ({got_ns / limit_ns:.2f}x it); "
+          f"2e6 boat-steps/s needs {1e9 / GOAL_BOAT_STEPS:.0f} ns")
     print(f"  load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     return 0
 
