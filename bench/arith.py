@@ -24,6 +24,8 @@ from collections import Counter
 import numpy as np
 from numba import njit
 
+from sail_sim.model import deriv_one
+
 BASIC = ("fadd", "fsub", "fmul", "fdiv", "fneg")
 CALLS = {"llvm.sin.f64": "sin", "llvm.cos.f64": "cos", "atan2": "atan2", "llvm.sqrt.f64": "sqrt", "sqrt": "sqrt",
          "llvm.exp.f64": "exp", "llvm.log.f64": "log", "llvm.log10.f64": "log10", "tanh": "tanh",
@@ -32,8 +34,6 @@ CALLS = {"llvm.sin.f64": "sin", "llvm.cos.f64": "cos", "atan2": "atan2", "llvm.s
 
 def _stage(x: np.ndarray, cr: float, sr: float, sl: float, cs: float, ss: float, wave: np.ndarray,
            wdf: np.ndarray, P: np.ndarray, fbuf: np.ndarray, dx: np.ndarray) -> None:
-    from sail_sim.model import deriv_one
-
     deriv_one(x, cr, sr, sl, cs, ss, 1.0, 2.0, 0.1, 0.2, wave, wdf, 0.0, P, fbuf, dx)
 
 

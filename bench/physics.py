@@ -99,8 +99,8 @@ def main() -> int:
     sim.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)
     per, cpu = time_steps(sim, n, args.seconds)
     bs = n / per
-    print(f"  {n} boats: {per * 1e3:7.3f} ms/step  -> {bs:10.3g} boat-steps/s (Simulator.step; goal >= 1e6, "
-          f"ratio {bs / GOAL_BOAT_STEPS:.2f}); CPU time {n / cpu:.3g} boat-steps/s")
+    print(f"  {n} boats: {per * 1e3:7.3f} ms/step  -> {bs:10.3g} boat-steps/s (Simulator.step; goal >= "
+          f"{GOAL_BOAT_STEPS:.0e}, ratio {bs / GOAL_BOAT_STEPS:.2f}); CPU time {n / cpu:.3g} boat-steps/s")
 
     # the bare kernel, environment held: what the physics itself costs
     w, c = sim._env_now()
