@@ -55,13 +55,16 @@ sec. 8.5), a per-boat state like the sail set.
 
 from __future__ import annotations
 
+import functools
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
-from scipy.interpolate import PchipInterpolator
 
 from sail_sim import kernel_cache
+from sail_sim.tables import lerp_table
 
 kernel_cache.ensure_fresh()
 
@@ -91,8 +94,15 @@ SET_NAMES = ("upwind", "spinnaker", "main_only")
 N_SETS = 3
 
 
-def sail_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
+CURVES_PATH = Path(__file__).with_name("data") / "orc_curves.json"
+"""The resampled curves of :data:`ORC_TABLES` (:func:`pchip_curve`), stored so that start-up needs no scipy;
+rewritten by :func:`write_curves`, used only while its copy of the tables equals :data:`ORC_TABLES`."""
+
+
+def pchip_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
     """``(C_L, C_Dp)`` of one sail kind on AWA = 0, 1, ... 180 deg (PCHIP; outside the table: 0 lift, end drag)."""
+    from scipy.interpolate import PchipInterpolator
+
     awa, cl, cd = (np.asarray(a, dtype=float) for a in ORC_TABLES[kind])
     x = np.arange(N_AWA, dtype=float)
     lift = PchipInterpolator(awa, cl, extrapolate=False)(x)
@@ -100,6 +110,31 @@ def sail_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
     lift = np.where(np.isfinite(lift), lift, 0.0)
     drag = np.where(np.isfinite(drag), drag, np.where(x < awa[0], cd[0], cd[-1]))
     return lift, drag
+
+
+def write_curves(path: Path = CURVES_PATH) -> None:
+    """Store :func:`pchip_curve` of every kind with the tables it came from (JSON keeps every bit of a float)."""
+    data = {k: {"table": [list(a) for a in ORC_TABLES[k]], "lift": pchip_curve(k)[0].tolist(),
+                "drag": pchip_curve(k)[1].tolist()} for k in ORC_TABLES}
+    path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+
+
+@functools.cache
+def _stored_curves() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    try:
+        data = json.loads(CURVES_PATH.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return {k: (np.array(v["lift"], dtype=float), np.array(v["drag"], dtype=float)) for k, v in data.items()
+            if k in ORC_TABLES and tuple(tuple(a) for a in v["table"]) == ORC_TABLES[k]}
+
+
+def sail_curve(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`pchip_curve` of ``kind``, from :data:`CURVES_PATH` when it holds these very tables."""
+    stored = _stored_curves().get(kind)
+    if stored is not None:
+        return stored[0].copy(), stored[1].copy()
+    return pchip_curve(kind)
 
 
 def set_tables(areas_m2: dict[str, float], k_lift: float, k_drag: float, k_spin: float
@@ -136,13 +171,8 @@ def set_tables(areas_m2: dict[str, float], k_lift: float, k_drag: float, k_spin:
 
 @njit(cache=True, inline="always")
 def awa_lookup(tab: np.ndarray, start: int, awa_deg: float) -> float:
-    """Linear interpolation of ``tab[start:start + N_AWA]`` at ``awa_deg`` in [0, 180]."""
-    x = min(max(awa_deg, 0.0), 180.0)
-    i = int(x)
-    if i >= N_AWA - 1:
-        return float(tab[start + N_AWA - 1])
-    f = x - i
-    return float((1.0 - f) * tab[start + i] + f * tab[start + i + 1])
+    """Linear interpolation of ``tab[start:start + N_AWA]`` at ``awa_deg`` in [0, 180] (1-deg grid from 0)."""
+    return lerp_table(tab, start, N_AWA, awa_deg)
 
 
 @njit(cache=True, inline="always")

@@ -9,7 +9,9 @@ Discrete-event loop on the physics grid ``t_k = k * dt`` (the simulator's step):
 2. the pilot runs the tasks whose timestamps have passed (:meth:`sail_pilot.pilot.Pilot.run_due`),
    reading the newest unread readings and writing rudder and sheet commands;
 3. every ``trajectory_period_s`` a row goes to ``trajectory.csv`` and the run metrics are updated;
-4. the physics advances one step with the latched commands.
+4. the physics advances with the latched commands to the next step at which one of 1-3 is due, in one
+   compiled call (:meth:`sail_sim.simulator.Simulator.advance`, bit-identical to stepping one ``dt`` at a
+   time: nothing reads the physics and the commands do not change in between).
 
 Outputs in the run folder: ``trajectory.csv`` (:data:`~sail_bringup.engine.outputs.TRAJECTORY_COLUMNS`),
 ``events.csv`` (the pilot's events: ``waypoint``, ``tack``/``jibe`` commanded, ``mode``, ``watchdog``,
@@ -136,7 +138,9 @@ class _Run:
         traj_every = max(1, round(opts.trajectory_period_s / dt))
         suite_next = suite.next_event_s()
         pilot_next = pilot.next_due_s()
-        for k in range(n_steps + 1):
+        k_suite = k_pilot = -1  # the steps at which suite_next and pilot_next fall due (-1: not known yet)
+        k = 0
+        while True:
             t = quantize_s(k * dt)  # the clock of the graph's lock-step: integer ns
             row_due = k % traj_every == 0 or k == n_steps
             out = None
@@ -146,9 +150,11 @@ class _Run:
                 port.push(*(None if r is None else through_wire(r)
                             for r in suite.sample(truth_from_sim_outputs(out, 0, t))))
                 suite_next = suite.next_event_s()
+                k_suite = -1
             if pilot_next <= t:
                 pilot.run_due(t)
                 pilot_next = pilot.next_due_s()
+                k_pilot = -1
                 self._drain()
             done = pilot.done and opts.stop_when_done
             if row_due or done:
@@ -161,7 +167,16 @@ class _Run:
             if latch.reef != reef_sent:  # as sim_node on /cmd/reef (saturated by the boat; no reefing: ignored)
                 reef_sent = latch.reef
                 sim.request_reef(float(np.float32(reef_sent)))  # the value a Float32 carries
-            sim.step(latch.rudder_rad, latch.sheet_rad)
+            # nothing reads the physics and the commands stay latched until the next event: advance to it
+            # in one compiled call (bit-identical to one step at a time; it stops early on a divergence)
+            k_next = k + 1
+            if sim.compiled_advance:
+                if k_suite <= k:
+                    k_suite = _first_step_due(suite_next, k, dt, 1e-9)
+                if k_pilot <= k:
+                    k_pilot = _first_step_due(pilot_next, k, dt, 0.0)
+                k_next = min(n_steps, (k // traj_every + 1) * traj_every, k_suite, k_pilot)
+            k += sim.advance(k_next - k, latch.rudder_rad, latch.sheet_rad)
             guard.check()  # a diverging integration stops the run (DivergenceError, exit code 2)
             if bar is not None and k - self._bar_k >= PROGRESS_EVERY_STEPS:
                 bar.update((k - self._bar_k) * dt)
@@ -185,6 +200,21 @@ class _Run:
                 if t is not None]
         plot_vmg(vmg, d["t"], d["vmg"], d["sog"], vals, title)
         return {"track": track, "vmg": vmg}
+
+
+def _first_step_due(t_due_s: float, k: int, dt_s: float, slack_s: float) -> int:
+    """The first step index after ``k`` whose clock ``quantize_s(j dt)`` reaches ``t_due_s - slack_s``.
+
+    The same test the loop makes at each step (monotone in ``j``), started a little early and walked up.
+    """
+    from sail_msgs_py.msgconv import quantize_s
+
+    if not math.isfinite(t_due_s):
+        return sys.maxsize
+    j = max(k + 1, math.floor(t_due_s / dt_s) - 2)
+    while t_due_s > quantize_s(j * dt_s) + slack_s:
+        j += 1
+    return j
 
 
 def _progress(enabled: bool, total_s: float, name: str) -> Any:
