@@ -103,3 +103,39 @@ def test_free_running_clock_period_fits_the_pilot_task_grid(overrides: tuple[str
 
     world = build_world(load_mission("default", overrides=overrides))
     assert clock_period_s(world, rtf) == pytest.approx(period_s, abs=1e-12)
+
+
+def test_the_simulator_starts_once_every_expected_reader_has_matched(tmp_path: Path) -> None:
+    """sim_node's start_readers: /clock counts every other node on sim time (the recorder too; the sensor
+    emulators have none), each truth topic the readers the launcher waits for (the registry's links)."""
+    from sail_bringup.graph.run import _expected_links
+    from sail_bringup.graph.specs import recorder_spec, with_start_readers
+    from sail_sim.nodes.sim_params import start_readers
+
+    specs = graph_specs_default(tmp_path)
+    specs.append(recorder_spec(tmp_path / "bag"))
+    out = with_start_readers(specs, _expected_links(True, True, []))
+    sim = next(s for s in out if s.name == "sim_node")
+    readers = start_readers(sim.params["start_readers"], ("clock", "sim/odom", "sim/true_wind", "sim/current",
+                                                           "sim/accel", "sim/joint_states", "sim/stopped"))
+    # guidance, sail, heading and the recorder read /clock; four emulators and the recorder read the odometry
+    assert readers == {"clock": 4, "sim/odom": 5, "sim/true_wind": 2, "sim/current": 2, "sim/accel": 2,
+                       "sim/joint_states": 1, "sim/stopped": 1}
+    assert [s.params for s in out if s.name != "sim_node"] == [s.params for s in specs if s.name != "sim_node"]
+
+
+def graph_specs_default(tmp_path: Path) -> list[NodeSpec]:
+    from sail_bringup.engine.world import build_world
+    from sail_bringup.graph.specs import graph_specs
+    from sail_bringup.mission import load_mission
+
+    return graph_specs(build_world(load_mission("default")), tmp_path, rtf=50.0)
+
+
+def test_lockstep_links_add_no_start_reader_the_simulator_does_not_know(tmp_path: Path) -> None:
+    from sail_bringup.graph.run import _expected_links
+    from sail_bringup.graph.specs import with_start_readers
+
+    out = with_start_readers(graph_specs_default(tmp_path), _expected_links(False, True, [], lockstep=True))
+    entries = next(s for s in out if s.name == "sim_node").params["start_readers"]
+    assert entries == ["clock=3", "sim/odom=4", "sim/true_wind=1", "sim/current=1", "sim/accel=1"]

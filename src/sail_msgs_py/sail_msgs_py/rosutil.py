@@ -32,6 +32,11 @@ EXIT_BAD_PARAMETER = 2
 READY_MESSAGE = "node ready"
 """Logged by :func:`spin_node` once the node is built; launchers wait for it."""
 READY_PATTERN = r"\bnode ready\b"
+CLOCK_MATCHED_MESSAGE = "clock matched"
+"""Logged by :func:`spin_node` on sim time, once the node's ``/clock`` subscription has matched a publisher."""
+CLOCK_MATCHED_PATTERN = r"\bclock matched\b"
+CLOCK_WATCH_PERIOD_S = 0.01
+"""How often (steady wall time, s) a node on sim time looks whether its ``/clock`` reader has matched."""
 EXECUTOR_ENV = "SAILBOT_EXECUTOR"
 EXECUTORS = ("events", "single")
 """Allowed values of :data:`EXECUTOR_ENV`: rclpy's C++ EventsExecutor (default) or SingleThreadedExecutor."""
@@ -95,6 +100,44 @@ def ros_session(args: Sequence[str] | None = None) -> Iterator[None]:
             try_shutdown()
 
 
+def watch_clock(node: Any) -> None:
+    """On sim time, log :data:`CLOCK_MATCHED_MESSAGE` once the node's ``/clock`` subscription (rclpy's time
+    source) has matched a publisher; a launcher waits for it before it starts the clock.
+
+    The launcher's own view of the graph shows that both ends of ``/clock`` exist, not that this reader
+    has matched that writer: a node whose reader matched later would start with its first tasks overdue
+    (seen: a pilot's first run 4 s of simulated time late at 50x). The publisher's side (``sim_node``
+    ``start_readers``) counts its matched readers; this is the reader's side.
+    """
+    from rclpy.clock import Clock
+    from rclpy.clock_type import ClockType
+
+    subs = [s for s in node.subscriptions if s.topic_name == "/clock"]
+    if not subs:
+        return
+    timer: Any = None
+
+    def check() -> None:
+        if subs[0].get_publisher_count() > 0:
+            timer.cancel()
+            node.get_logger().info(CLOCK_MATCHED_MESSAGE)
+
+    timer = node.create_timer(CLOCK_WATCH_PERIOD_S, check, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+
+def freeze_heap() -> None:
+    """Collect once, then move every object alive into the collector's permanent generation (``gc.freeze``).
+
+    A node's heap after start-up (rclpy, numpy, message classes, its configuration) never becomes garbage;
+    without this, each full collection walks all of it again: a pause of tens of ms in the middle of a
+    run, which at 50x real time is more than one pilot period. Objects made later are collected as usual.
+    """
+    import gc
+
+    gc.collect()
+    gc.freeze()
+
+
 def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> int:
     """Create a node with ``factory()`` inside a ROS session and spin it until shutdown."""
     import os
@@ -113,6 +156,8 @@ def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> 
                 print(f"error: {exc}", file=sys.stderr, flush=True)
                 return EXIT_BAD_PARAMETER
             node.get_logger().info(READY_MESSAGE)
+            watch_clock(node)
+            freeze_heap()
             try:
                 spin_forever(node, executor)
             except SailbotError as exc:  # a callback met bad input or a bad state (e.g. a diverging simulation)

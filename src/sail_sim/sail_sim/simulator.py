@@ -292,6 +292,23 @@ class Simulator:
             stepr = self._reef_rate * self.dt_s
             self._P[m.P_REEF] = self._reef_target if abs(d) <= stepr else self._P[m.P_REEF] + math.copysign(stepr, d)
 
+    def warm_up(self) -> None:
+        """Load the compiled kernels that stepping calls, without moving the simulation.
+
+        numba reads a cached kernel from disk at its first call (about 10 ms for :func:`rk4_step`): a
+        host that steps in real time (``sim_node``) calls this before it starts, so that the first step
+        is not a stall. One step and one zero-step :meth:`advance` run on copies of the state.
+        """
+        w, c = self._env_now()  # the environment of this step, as the first step() computes it
+        rk4_step(self.state.copy(), self.rudder_rad.copy(), self._cmd_r.copy(), self._cmd_s.copy(),
+                 self._sheet.copy(), w.copy(), c.copy(), self._wave.copy(), self.t_s, self.dt_s, self._P.copy(),
+                 np.empty_like(self._scratch))
+        first_out_of_bounds(self.state, BOUNDS)
+        rk4_advance(0, self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet, self._wind_buf,
+                    _NO_GUSTS, _NO_GUSTS, 1.0, self._wind_buf, self._wind_buf, self._wave, self.t_s, self.dt_s,
+                    self._P, self._scratch, self._set_done_s, float(self._set_target), self._reef_target, 0.0,
+                    BOUNDS, *_NO_RECORD)
+
     def advance(self, n_steps: int, rudder_cmd_rad: np.ndarray | float, sheet_cmd_rad: np.ndarray | float,
                 record: tuple[np.ndarray, np.ndarray] | None = None) -> int:
         """``n_steps`` calls of :meth:`step` with these commands, in one compiled call when the environment allows.

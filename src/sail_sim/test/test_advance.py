@@ -88,3 +88,14 @@ def test_advance_stops_at_the_first_diverged_step_like_the_guard() -> None:
     with pytest.raises(DivergenceError) as e_fast:
         DivergenceGuard(fast).check()
     assert str(e_fast.value) == str(e_ref.value)
+
+
+def test_warm_up_loads_the_kernels_without_moving_the_simulation() -> None:
+    ref, warm = _pair(ALL_FORCES, 2)
+    warm.warm_up()
+    assert warm.t_s == ref.t_s == 0.0 and warm.state.tobytes() == ref.state.tobytes()
+    for _ in range(40):
+        ref.step(0.1, 0.7)
+        warm.step(0.1, 0.7)
+    assert warm.state.tobytes() == ref.state.tobytes()
+    assert warm.outputs_array().tobytes() == ref.outputs_array().tobytes()

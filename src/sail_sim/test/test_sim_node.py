@@ -120,3 +120,43 @@ def test_an_implausible_environment_file_is_refused_naming_the_field(node_procs:
         "--ros-args", "-p", f"environment_file:={env_file}"])
     assert p.wait(60) == 2
     assert f"error: {env_file}: environment.wind.speed_mps: 1000000.0: a number in [0, 60] m/s" in p.log_text()
+
+
+def test_start_readers_entries_are_checked() -> None:
+    from sail_sim.errors import EnvironmentConfigError
+    from sail_sim.nodes.sim_params import start_readers
+
+    known = ("clock", "sim/odom")
+    assert start_readers(["", "clock=3", "/sim/odom = 0"], known) == {"clock": 3, "sim/odom": 0}
+    for bad, what in (("clock", "'clock'"), ("sim/wind=1", "'sim/wind=1'"), ("clock=x", "count 'x'"),
+                      ("clock=1001", "count '1001'"), ("clock=-1", "count '-1'")):
+        with pytest.raises(EnvironmentConfigError, match=f"parameter 'start_readers': entry .*{what}") as e:
+            start_readers([bad], known)
+        assert "allowed: 'topic=count' with topic one of clock, sim/odom and count in [0, 1000]" in str(e.value)
+
+
+def test_a_start_waits_for_the_matched_readers_it_was_told_of(node_procs: ProcessGroup) -> None:
+    """Resuming is refused, naming what is missing, until /clock has matched two readers; a node on sim time
+    logs 'clock matched' once its own /clock reader has matched a publisher (here: its own)."""
+    from sail_msgs_py.rosutil import CLOCK_MATCHED_MESSAGE, CLOCK_MATCHED_PATTERN
+
+    sim = node_procs.start_python("sim_readers", "sail_sim.nodes.sim_node", [
+        "--ros-args", "-p", "paused:=true", "-p", "start_readers:=['clock=2', 'sim/odom=1']"])
+    sim.wait_for_log(READY_PATTERN, 60)
+    with ros_session([]):
+        probe = Probe("readers_probe")
+        probe.collect(topics.CLOCK)
+        probe.collect(topics.SIM_ODOM)
+        # once both probe readers have matched, exactly the second /clock reader is missing (never a start)
+        one_missing = "not started: waiting for matched subscriptions: /clock 1 of 2"
+        answers: list[str] = []
+        assert probe.spin_until(lambda: answers.append(call_pause(probe, False)) or answers[-1] == one_missing, 20), \
+            answers[-3:]
+        assert all(a.startswith("not started: waiting for matched subscriptions: /clock") for a in answers)
+        probe.collect(topics.CLOCK)  # the second reader
+        assert probe.spin_until(lambda: "running" in call_pause(probe, False), 20)
+        probe.close()
+    assert CLOCK_MATCHED_MESSAGE not in sim.log_text()  # not on sim time: no /clock reader
+    timed = node_procs.start_python("sim_timed", "sail_sim.nodes.sim_node", [
+        "--ros-args", "-p", "paused:=true", "-p", "use_sim_time:=true"])
+    timed.wait_for_log(CLOCK_MATCHED_PATTERN, 60)

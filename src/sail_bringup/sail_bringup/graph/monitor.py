@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -280,9 +281,20 @@ class GraphMonitor:
         cli = self.probe.node.create_client(SetBool, name)
         if not self.probe.spin_until(cli.service_is_ready, timeout_s):
             raise BringupError(f"service {name} not available after {timeout_s:.0f} s")
-        fut = cli.call_async(SetBool.Request(data=paused))
-        if not self.probe.spin_until(fut.done, timeout_s) or not fut.result().success:
-            raise BringupError(f"service {name} did not {'pause' if paused else 'start'} the simulator")
+        # a start is refused until every link the simulator waits for has matched (sim_node start_readers):
+        # ask again, and say what was still missing at the deadline
+        deadline = time.monotonic() + timeout_s
+        answer = "no answer"
+        while True:
+            fut = cli.call_async(SetBool.Request(data=paused))
+            if self.probe.spin_until(fut.done, max(deadline - time.monotonic(), 0.0)):
+                if fut.result().success:
+                    return
+                answer = fut.result().message
+            if time.monotonic() >= deadline:
+                raise BringupError(f"service {name} did not {'pause' if paused else 'start'} the simulator after "
+                                   f"{timeout_s:.0f} s: {answer}")
+            self.probe.spin_for(0.02)
 
     def close(self) -> None:
         self.probe.close()

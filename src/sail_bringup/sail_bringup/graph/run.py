@@ -32,12 +32,20 @@ from sail_bringup.errors import BringupError, UsageError
 from sail_bringup.graph.hil import MCU, HilSetup, hil_links, hil_specs
 from sail_bringup.graph.monitor import GraphMonitor, LockstepRows
 from sail_bringup.graph.registry import expected_links, stop_order
-from sail_bringup.graph.specs import MONITOR_NODE, PILOT_NODES, RECORDER, SENSOR_NODES, graph_specs, recorder_spec
+from sail_bringup.graph.specs import (
+    MONITOR_NODE,
+    PILOT_NODES,
+    RECORDER,
+    SENSOR_NODES,
+    graph_specs,
+    recorder_spec,
+    with_start_readers,
+)
 from sail_bringup.launch import GraphLaunch, NodeDiedError, NodeSpec
 from sail_bringup.mission import Mission
 from sail_msgs_py import topics
 from sail_msgs_py.lockstep import step_time_s
-from sail_msgs_py.rosutil import ros_session
+from sail_msgs_py.rosutil import CLOCK_MATCHED_PATTERN, READY_PATTERN, ros_session
 
 POLL_S = 0.05
 PAUSE_TIMEOUT_S = 2.0
@@ -127,6 +135,7 @@ def run_graph(mission: Mission, out_dir: str | Path, options: RunOptions | None 
         specs += _live_specs(graph, world)
         if graph.record:
             specs.append(recorder_spec(bag_dir))
+        specs = with_start_readers(specs, _expected_links(graph.record, graph.pilot_nodes, extra, graph.lockstep))
         return _run(world, out, specs, extra, options, graph, bag_dir, referee)
 
 
@@ -181,6 +190,10 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
                 launch.wait_for_logs({s.name: s.ready_pattern for s in specs}, graph.startup_timeout_s)
                 monitor.wait_connected(_expected_links(graph.record, graph.pilot_nodes, extra, graph.lockstep),
                                        graph.startup_timeout_s)
+                # every node on sim time has matched /clock from its side (sim_node checks its side on start)
+                launch.wait_for_logs({s.name: CLOCK_MATCHED_PATTERN for s in specs
+                                      if s.ros and s.sim_time and s.ready_pattern == READY_PATTERN},
+                                     graph.startup_timeout_s)
                 monitor.publish_marks()
                 monitor.set_paused(False)
                 _tell(graph, "running", monitor.sim_time_s)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +21,7 @@ import yaml
 from sail_bringup.engine.world import World
 from sail_bringup.graph.registry import NODES, nodes_with_role
 from sail_bringup.launch import NodeSpec
+from sail_msgs_py import topics
 from sail_msgs_py.params import validate
 
 PILOT_NODES = tuple(n.name for n in nodes_with_role("pilot"))
@@ -168,6 +170,24 @@ def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = Tru
             specs.append(_spec(name, {k: v for k, v in dict(pv, **lock, polar=polar).items() if k in known},
                                namespace=namespace))
     return specs
+
+
+def with_start_readers(specs: list[NodeSpec],
+                       links: Sequence[tuple[topics.Topic, Sequence[str], Sequence[str]]]) -> list[NodeSpec]:
+    """``specs`` with sim_node's ``start_readers`` set: the simulation leaves its pause only once its
+    ``/clock`` has matched a reader in every other node on sim time, and each ground-truth topic one in
+    every node that ``links`` (the launcher's expected links, from the node registry) names for it.
+    (Lock-step's ``/sim/step`` is not one: a step without its acknowledgements is sent again.)
+
+    The launcher's own view of the graph shows that both ends exist, not that they have matched each
+    other; a pilot node whose ``/clock`` reader matched late would start with its first tasks overdue."""
+    counts = {topics.CLOCK.relative: sum(1 for s in specs if s.ros and s.sim_time and s.name != "sim_node")}
+    for topic, pubs, subs in links:
+        if "sim_node" in pubs and topic is not topics.CLOCK and topic in NODES["sim_node"].outputs:
+            counts[topic.relative] = len(set(subs))
+    entries = [f"{t}={n}" for t, n in counts.items() if n > 0]
+    return [dataclasses.replace(s, params={**s.params, "start_readers": entries}) if s.name == "sim_node" else s
+            for s in specs]
 
 
 def recorder_spec(bag_dir: Path, namespace: str = "") -> NodeSpec:

@@ -11,7 +11,8 @@ the state and the input most likely at fault, exit code 2. A boat leaving a fiel
 the node publishes the reason on ``/sim/stopped`` (latched, stamped with the first instant whose state
 cannot be sampled) and stays paused; the launcher ends the run with that reason in its summary.
 It can start paused; the std_srvs/SetBool service ``/sim/pause`` pauses
-(``True``) and resumes (``False``). Pacing runs on the steady wall clock, so the
+(``True``) and resumes (``False``); with ``start_readers`` (``'topic=count'`` entries, set by the launcher)
+a resume is refused, naming what is missing, until those topics have that many matched subscriptions. Pacing runs on the steady wall clock, so the
 node works with ``use_sim_time`` like every other node. The pacing
 (:mod:`sail_sim.pacing`) ticks once per clock period (1 to 5 ms of wall time),
 so the graph sees a steady stream of small steps, and spreads the backlog of a
@@ -40,7 +41,7 @@ from sail_sim.boat import load_boat
 from sail_sim.divergence import DivergenceGuard
 from sail_sim.environment import environment_from_config
 from sail_sim.fields.errors import OutOfDomainError
-from sail_sim.nodes.sim_params import SPECS, environment_from_params, field_site
+from sail_sim.nodes.sim_params import SPECS, environment_from_params, field_site, start_readers
 from sail_sim.pacing import Pacer, tick_period_s
 from sail_sim.sensors.truth import published_truth
 from sail_sim.simulator import Simulator
@@ -87,6 +88,12 @@ class SimNode(Node):
         self.pub_accel = pub(topics.SIM_ACCEL)
         self.pub_joints = pub(topics.SIM_JOINT_STATES)
         self.pub_stopped = pub(topics.SIM_STOPPED)
+        pubs = {t.relative: p for t, p in (
+            (topics.CLOCK, self.pub_clock), (topics.SIM_ODOM, self.pub_odom), (topics.SIM_TRUE_WIND, self.pub_wind),
+            (topics.SIM_CURRENT, self.pub_current), (topics.SIM_ACCEL, self.pub_accel),
+            (topics.SIM_JOINT_STATES, self.pub_joints), (topics.SIM_STOPPED, self.pub_stopped))}
+        self._start_readers = [(name, pubs[name], n)
+                               for name, n in start_readers(list(v["start_readers"]), tuple(pubs)).items()]
         self.stop_reason: str | None = None
         """Why the simulation stopped for good (a boat left a field file's area); None while it can run."""
         for t, attr in ((topics.CMD_RUDDER, "rudder_cmd_rad"), (topics.CMD_SAIL, "sheet_cmd_rad")):
@@ -106,6 +113,7 @@ class SimNode(Node):
             self._setup_lockstep(v)
         else:
             self.create_timer(tick_s, self._tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.sim.warm_up()  # the first step is not a stall of ~10 ms (numba loads its kernels at first call)
         self._publish_clock()
         if self.barrier is None:
             self._publish_truth()  # lock-step publishes the truth of step 0 when it starts, once
@@ -145,10 +153,26 @@ class SimNode(Node):
         return self.pacer.overruns
 
     def _on_pause(self, request: Any, response: Any) -> Any:
+        missing = self.missing_readers()
+        if not request.data and self.paused and missing:
+            # a node whose /clock (or truth) reader has not matched yet would start late and see its
+            # first tasks overdue: the launcher asks again until every link it expects is matched
+            response.success = False
+            response.message = f"not started: waiting for matched subscriptions: {', '.join(missing)}"
+            return response
         self.set_paused(bool(request.data))
         response.success = self.stop_reason is None or bool(request.data)
         response.message = f"{'paused' if self.paused else 'running'} at t = {self.sim.t_s:.3f} s"
         return response
+
+    def missing_readers(self) -> list[str]:
+        """The ``start_readers`` entries not met yet, as ``'topic have of want'``."""
+        out = []
+        for name, pub, want in self._start_readers:
+            have = pub.get_subscription_count()
+            if have < want:
+                out.append(f"/{name} {have} of {want}")
+        return out
 
     def set_paused(self, paused: bool) -> None:
         if self.stop_reason is not None and not paused:

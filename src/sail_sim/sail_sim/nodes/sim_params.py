@@ -58,6 +58,10 @@ SPECS = [
     ParamSpec("clock_period_s", 0.1, "simulated time between /clock messages (the time resolution of every "
                                      "use_sim_time timer in the graph)", "s", 0.001, 1.0),
     ParamSpec("paused", False, "start paused (toggle with the std_srvs/SetBool service /sim/pause)"),
+    ParamSpec("start_readers", [""], "leave the pause only once each of these topics of this node has at least "
+                                     "this many matched subscriptions, as 'topic=count' (e.g. 'clock=4'; the "
+                                     "launcher sets one entry per topic from the node registry); until then a "
+                                     "resume request is refused, saying what is missing", element="string"),
     ParamSpec("lockstep", False, "lock-step (sail_msgs_py.lockstep): advance only when every node below has "
                                  "acknowledged the step; no pacing (real_time_factor is not used)"),
     ParamSpec("lockstep_sensors", [""], "lock-step: the sensor nodes that acknowledge the truth of each step",
@@ -152,3 +156,32 @@ def field_site(values: Mapping[str, Any]) -> Any:
     track = list(zip(flat[0::2], flat[1::2], strict=True))
     return site_from_track(values["origin_lat_deg"], values["origin_lon_deg"], str(values["geo_model"]),
                            float(values["field_duration_s"]), track)
+
+
+START_READERS_MAX = 1000
+"""Largest count of a ``start_readers`` entry."""
+
+
+def start_readers(entries: list[str], known: tuple[str, ...]) -> dict[str, int]:
+    """Parse the ``start_readers`` parameter: ``'topic=count'`` entries (relative names, as in ``known``)
+    into ``{topic: count}``; empty entries are skipped. A malformed entry, an unknown topic or a count
+    outside [0, :data:`START_READERS_MAX`] raises :class:`EnvironmentConfigError` naming it and what is allowed."""
+    out: dict[str, int] = {}
+    for raw in entries:
+        entry = str(raw).strip()
+        if not entry:
+            continue
+        topic, sep, count = entry.partition("=")
+        topic = topic.strip().lstrip("/")
+        allowed = f"allowed: 'topic=count' with topic one of {', '.join(known)} and count in [0, {START_READERS_MAX}]"
+        if not sep or topic not in known:
+            raise EnvironmentConfigError(f"parameter 'start_readers': entry {entry!r} is not valid; {allowed}")
+        try:
+            n = int(count)
+        except ValueError:
+            n = -1
+        if not 0 <= n <= START_READERS_MAX:
+            raise EnvironmentConfigError(f"parameter 'start_readers': entry {entry!r} has count {count.strip()!r}; "
+                                         f"{allowed}")
+        out[topic] = n
+    return out
