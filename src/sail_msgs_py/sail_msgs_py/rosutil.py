@@ -6,8 +6,9 @@ gives the ros2/examples shape on Jazzy too::
     def main(args=None):
         return spin_node(SimNode, args)
 
-:func:`spin_node` builds the node, spins it, turns Ctrl-C and an external
-shutdown into a clean exit (code 0), and a :class:`~sail_msgs_py.errors.SailbotError`
+:func:`spin_node` builds the node, spins it, turns Ctrl-C, SIGTERM and an
+external shutdown into a clean exit (code 0; a signal stops the node between two
+callbacks, :mod:`sail_msgs_py.stopsignals`), and a :class:`~sail_msgs_py.errors.SailbotError`
 raised while building the node (a bad parameter, a missing boat file) into a
 one-line error on stderr and exit code 2; so does one raised by a callback while the
 node spins (the node stops). Once the node is built it logs
@@ -40,8 +41,8 @@ CLOCK_WATCH_PERIOD_S = 0.01
 EXECUTOR_ENV = "SAILBOT_EXECUTOR"
 EXECUTORS = ("events", "single")
 """Allowed values of :data:`EXECUTOR_ENV`: rclpy's C++ EventsExecutor (default) or SingleThreadedExecutor."""
-SPIN_TIMEOUT_S = 0.5
-"""Longest wait of one ``spin_once``, s: how soon a node notices that its context was shut down."""
+SPIN_TIMEOUT_S = 0.1
+"""Longest wait of one ``spin_once``, s: how soon a node notices a stop signal or a shut-down context."""
 
 
 class ExecutorChoiceError(SailbotError):
@@ -69,29 +70,32 @@ def make_executor(name: str | None = None) -> Any:
     return SingleThreadedExecutor()
 
 
-def spin_forever(node: Any, executor: Any) -> None:
-    """Spin ``node`` on ``executor`` until the context shuts down.
+def spin_forever(node: Any, executor: Any, stop_requested: Callable[[], bool] = lambda: False) -> None:
+    """Spin ``node`` on ``executor`` until the context shuts down or ``stop_requested()`` is true.
 
     A ``spin_once`` loop, not ``executor.spin()``: Jazzy's EventsExecutor.spin() neither returns
     nor lets go of the CPU once a callback raises or a signal shuts the context down, while
-    ``spin_once`` hands both back to Python (the exception propagates, SIGINT becomes
-    KeyboardInterrupt or ExternalShutdownException).
+    ``spin_once`` hands both back to Python (the exception propagates). :func:`spin_node` stops on
+    :class:`~sail_msgs_py.stopsignals.StopSignals`, checked between two callbacks.
     """
     executor.add_node(node)
     try:
-        while node.context.ok():
+        while node.context.ok() and not stop_requested():
             executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
     finally:
         executor.remove_node(node)
 
 
 @contextlib.contextmanager
-def ros_session(args: Sequence[str] | None = None) -> Iterator[None]:
-    """``rclpy.init(args)`` on entry and ``rclpy.try_shutdown()`` on exit."""
+def ros_session(args: Sequence[str] | None = None, signals: bool = True) -> Iterator[None]:
+    """``rclpy.init(args)`` on entry and ``rclpy.try_shutdown()`` on exit; with ``signals`` False rclpy
+    installs no SIGINT/SIGTERM handlers (the caller handles them: :func:`spin_node`)."""
     import rclpy
+    from rclpy.signals import SignalHandlerOptions
     from rclpy.utilities import try_shutdown
 
-    rclpy.init(args=None if args is None else list(args))
+    rclpy.init(args=None if args is None else list(args),
+               signal_handler_options=None if signals else SignalHandlerOptions.NO)
     try:
         yield
     finally:
@@ -139,16 +143,21 @@ def freeze_heap() -> None:
 
 
 def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> int:
-    """Create a node with ``factory()`` inside a ROS session and spin it until shutdown."""
+    """Create a node with ``factory()`` inside a ROS session and spin it until shutdown.
+
+    SIGINT and SIGTERM stop it between two callbacks (:class:`~sail_msgs_py.stopsignals.StopSignals`):
+    no callback is interrupted, and the node closes with its context valid; exit code 0."""
     import os
 
     from rclpy.executors import ExternalShutdownException
     from rclpy.utilities import ok
 
+    from sail_msgs_py.stopsignals import StopSignals
+
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     node = None
     try:
-        with ros_session(args):
+        with StopSignals() as stop, ros_session(args, signals=False):
             try:
                 executor = make_executor()
                 node = factory()
@@ -159,25 +168,33 @@ def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> 
             watch_clock(node)
             freeze_heap()
             try:
-                spin_forever(node, executor)
+                spin_forever(node, executor, lambda: stop.requested)
             except SailbotError as exc:  # a callback met bad input or a bad state (e.g. a diverging simulation)
                 print(f"error: {exc}", file=sys.stderr, flush=True)
                 return EXIT_BAD_PARAMETER
             except Exception:
                 if ok():
                     raise
-                # the context was shut down under a callback (SIGINT/SIGTERM while a message was being
-                # taken): that is a normal stop, not a crash
+                # the context was shut down under a callback (by something other than our signals):
+                # that is a normal stop, not a crash
+            finally:
+                _close_node(node)  # while the context is valid: a node may still publish as it closes
+                node = None
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         if node is not None:
-            with contextlib.suppress(Exception):
-                close = getattr(node, "close", None)
-                if callable(close):
-                    close()
-                node.destroy_node()
+            _close_node(node)
     return 0
+
+
+def _close_node(node: Any) -> None:
+    """The node's own ``close()`` if it has one, then ``destroy_node()``; errors are not raised."""
+    with contextlib.suppress(Exception):
+        close = getattr(node, "close", None)
+        if callable(close):
+            close()
+        node.destroy_node()
 
 
 class Probe:

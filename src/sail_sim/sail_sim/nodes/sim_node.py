@@ -11,8 +11,9 @@ the state and the input most likely at fault, exit code 2. A boat leaving a fiel
 the node publishes the reason on ``/sim/stopped`` (latched, stamped with the first instant whose state
 cannot be sampled) and stays paused; the launcher ends the run with that reason in its summary.
 It can start paused; the std_srvs/SetBool service ``/sim/pause`` pauses
-(``True``) and resumes (``False``); with ``start_readers`` (``'topic=count'`` entries, set by the launcher)
-a resume is refused, naming what is missing, until those topics have that many matched subscriptions. Pacing runs on the steady wall clock, so the
+(``True``) and resumes (``False``); with ``start_readers`` (``'topic=count'`` entries, set by the
+launcher) a resume is refused, naming what is missing, until those topics have that many matched
+subscriptions. Pacing runs on the steady wall clock, so the
 node works with ``use_sim_time`` like every other node. The pacing
 (:mod:`sail_sim.pacing`) ticks once per clock period (1 to 5 ms of wall time),
 so the graph sees a steady stream of small steps, and spreads the backlog of a
