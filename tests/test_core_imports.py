@@ -43,6 +43,7 @@ CORE_MODULES = [
     "sail_msgs_py.msgconv",
     "sail_msgs_py.cdr",
     "sail_msgs_py.wire",
+    "sail_msgs_py.stopsignals",
     "sail_sim.nodes.sensor_params",
     "sail_sim.nodes.sim_params",
     "sail_sim.env_config",
