@@ -4,7 +4,7 @@ name: compass_period
 description: >
   Compass (heading) refresh period of the pilot, 0.5 to 5 s, on the windward-leeward course with the
   SeaLeon pilot of paper 2 (table 2). Expected trend: the time to mark 1 grows with the period and the
-  longest periods miss mark 2 by 1823 s.
+  longest periods miss mark 2 before the run stops (paper 2: 4-5 s).
 base_mission: default
 set:
   pilot.strategy: sealeon

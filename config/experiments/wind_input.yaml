@@ -4,7 +4,7 @@ name: wind_input
 description: >
   The wind the pilot steers by: the true wind (estimated from the vane, the GPS velocity and the compass)
   or the raw apparent wind, with the SeaLeon pilot of paper 2. Expected: apparent-wind input is slower and
-  misses mark 2 by 1823 s.
+  misses mark 2 before the run stops.
 base_mission: default
 set:
   pilot.strategy: sealeon
