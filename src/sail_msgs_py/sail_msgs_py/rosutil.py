@@ -133,8 +133,9 @@ def freeze_heap() -> None:
     """Collect once, then move every object alive into the collector's permanent generation (``gc.freeze``).
 
     A node's heap after start-up (rclpy, numpy, message classes, its configuration) never becomes garbage;
-    without this, each full collection walks all of it again: a pause of tens of ms in the middle of a
-    run, which at 50x real time is more than one pilot period. Objects made later are collected as usual.
+    without this, each full collection walks all of it again: in sim_node (135,000 objects) one took
+    86-114 ms, against 0.01 ms after the freeze; at 50x real time a pilot period is 10 ms of wall
+    time. Objects made later are collected as usual.
     """
     import gc
 
