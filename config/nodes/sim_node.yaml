@@ -19,7 +19,7 @@ sim_node:
     clock_period_s: 0.1
     # start paused (toggle with the std_srvs/SetBool service /sim/pause); allowed: true or false
     paused: false
-    # leave the pause only once each of these topics of this node has at least this many matched subscriptions, as 'topic=count' (e.g. 'clock=4'; the launcher sets one entry per topic from the node registry); until then a resume request is refused, saying what is missing; allowed: a list
+    # start (leave the initial pause) only once each of these topics of this node has at least this many matched subscriptions, as 'topic=count' (e.g. 'clock=4'; the launcher sets one entry per topic from the node registry); until then a start request is refused, saying what is missing; allowed: a list
     start_readers: ['']
     # lock-step (sail_msgs_py.lockstep): advance only when every node below has acknowledged the step; no pacing (real_time_factor is not used); allowed: true or false
     lockstep: false

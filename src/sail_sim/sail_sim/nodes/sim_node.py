@@ -12,8 +12,8 @@ the node publishes the reason on ``/sim/stopped`` (latched, stamped with the fir
 cannot be sampled) and stays paused; the launcher ends the run with that reason in its summary.
 It can start paused; the std_srvs/SetBool service ``/sim/pause`` pauses
 (``True``) and resumes (``False``); with ``start_readers`` (``'topic=count'`` entries, set by the
-launcher) a resume is refused, naming what is missing, until those topics have that many matched
-subscriptions. Pacing runs on the steady wall clock, so the
+launcher) the first start is refused, naming what is missing, until those topics have that many
+matched subscriptions. Pacing runs on the steady wall clock, so the
 node works with ``use_sim_time`` like every other node. The pacing
 (:mod:`sail_sim.pacing`) ticks once per clock period (1 to 5 ms of wall time),
 so the graph sees a steady stream of small steps, and spreads the backlog of a
@@ -154,10 +154,10 @@ class SimNode(Node):
         return self.pacer.overruns
 
     def _on_pause(self, request: Any, response: Any) -> Any:
-        missing = self.missing_readers()
-        if not request.data and self.paused and missing:
-            # a node whose /clock (or truth) reader has not matched yet would start late and see its
-            # first tasks overdue: the launcher asks again until every link it expects is matched
+        missing = self.missing_readers() if not request.data and self.paused and self.steps == 0 else []
+        if missing:
+            # the start: a node whose /clock (or truth) reader has not matched yet would start late and
+            # see its first tasks overdue; the launcher asks again until every link it expects is matched
             response.success = False
             response.message = f"not started: waiting for matched subscriptions: {', '.join(missing)}"
             return response

@@ -58,10 +58,11 @@ SPECS = [
     ParamSpec("clock_period_s", 0.1, "simulated time between /clock messages (the time resolution of every "
                                      "use_sim_time timer in the graph)", "s", 0.001, 1.0),
     ParamSpec("paused", False, "start paused (toggle with the std_srvs/SetBool service /sim/pause)"),
-    ParamSpec("start_readers", [""], "leave the pause only once each of these topics of this node has at least "
-                                     "this many matched subscriptions, as 'topic=count' (e.g. 'clock=4'; the "
-                                     "launcher sets one entry per topic from the node registry); until then a "
-                                     "resume request is refused, saying what is missing", element="string"),
+    ParamSpec("start_readers", [""], "start (leave the initial pause) only once each of these topics of this node "
+                                     "has at least this many matched subscriptions, as 'topic=count' (e.g. "
+                                     "'clock=4'; the launcher sets one entry per topic from the node registry); "
+                                     "until then a start request is refused, saying what is missing",
+              element="string"),
     ParamSpec("lockstep", False, "lock-step (sail_msgs_py.lockstep): advance only when every node below has "
                                  "acknowledged the step; no pacing (real_time_factor is not used)"),
     ParamSpec("lockstep_sensors", [""], "lock-step: the sensor nodes that acknowledge the truth of each step",
