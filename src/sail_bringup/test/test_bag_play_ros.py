@@ -144,7 +144,7 @@ def test_clock_remap_and_start_offset(node_procs, tmp_path: Path) -> None:
     first = int(np.searchsorted(stamps, stamps[0] + 1_000_000_000))
     assert seqs.tolist() == list(range(first, len(stamps)))
     clock = received(clk_out)
-    assert len(clock) >= 30  # 2 s at 50 Hz; best effort, and /clock is not waited for, so not all 100
+    assert len(clock) >= 30  # 2 s at 50 Hz: best effort and depth 1, so not necessarily all 100
     assert np.all(np.diff(clock[:, 0]) >= 0)
     assert stamps[0] + 0.95e9 <= clock[0, 0] and clock[-1, 0] <= stamps[-1] + 0.1e9
 

@@ -144,7 +144,8 @@ def add_play_arguments(parser: argparse.ArgumentParser) -> None:
                         help="publish /clock from the bag time at HZ (default 40 when given)")
     parser.add_argument("--delay", type=float, default=0.0, metavar="S", help="wait S seconds before playing")
     parser.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="S",
-                        help="wait up to S seconds until every played topic has a subscriber")
+                        help="wait up to S seconds until every played topic (and /clock with --clock) "
+                             "has a subscriber")
     parser.add_argument("--ack-timeout", type=float, default=2.0, metavar="S",
                         help="at the end, wait up to S seconds for reliable subscribers to acknowledge")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -15,6 +15,7 @@ import argparse
 import sys
 import time
 from collections.abc import Sequence
+from typing import Any
 
 import rclpy
 from rclpy.duration import Duration
@@ -68,17 +69,28 @@ class BagPlayer(Node):
             self.clock_pub = self.create_publisher(Clock, contract.CLOCK.name, contract.CLOCK.qos.to_rclpy())
         self.played = 0
 
+    def _waited(self) -> dict[str, Any]:
+        """The publishers a start waits for: every played topic's, and /clock's with ``--clock``."""
+        pubs = {self.options.remaps.get(t, t): p for t, p in self.publishers_by_topic.items()}
+        if self.clock_pub is not None:
+            pubs[contract.CLOCK.name] = self.clock_pub
+        return pubs
+
+    def missing_subscribers(self) -> list[str]:
+        """The published topics (names as published) that have no matched subscription yet."""
+        return [name for name, p in self._waited().items() if p.get_subscription_count() == 0]
+
     def wait_for_subscribers(self, timeout_s: float) -> bool:
-        """Wait until every publisher has a subscriber, at most ``timeout_s``; True if all have one."""
+        """Wait until every publisher (/clock's too) has a subscriber, at most ``timeout_s``; True if all have one."""
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline and rclpy.ok(context=self.context):
-            if all(p.get_subscription_count() > 0 for p in self.publishers_by_topic.values()):
+            if not self.missing_subscribers():
                 # Our side has matched; give the subscribers' side of discovery a moment as well, or
                 # the first samples arrive late (repaired by a heartbeat) or not at all (best effort).
                 time.sleep(MATCH_SETTLE_S)
                 return True
             time.sleep(0.02)
-        return all(p.get_subscription_count() > 0 for p in self.publishers_by_topic.values())
+        return not self.missing_subscribers()
 
     def _publish_clock(self, t_ns: int) -> None:
         from rosgraph_msgs.msg import Clock
@@ -124,8 +136,8 @@ class BagPlayer(Node):
         if opts.delay_s:
             time.sleep(opts.delay_s)
         if opts.wait_for_subscribers_s and not self.wait_for_subscribers(opts.wait_for_subscribers_s):
-            missing = [t for t, p in self.publishers_by_topic.items() if p.get_subscription_count() == 0]
-            self.get_logger().warning(f"no subscriber after {opts.wait_for_subscribers_s} s on: {', '.join(missing)}")
+            self.get_logger().warning(f"no subscriber after {opts.wait_for_subscribers_s} s on: "
+                                      f"{', '.join(self.missing_subscribers())}")
         total = sum(self.bag.topics[t].count for t in self.topics)
         show = opts.progress and sys.stderr.isatty()
         t0 = time.monotonic()
