@@ -39,7 +39,7 @@ def _east_current(lat: np.ndarray, lon: np.ndarray, t_h: np.ndarray) -> tuple[np
 
 @pytest.fixture(scope="module")
 def swept_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A 2 m/s eastward current sweeps the boat out of a window loaded 0.02 deg around its track."""
+    """A 2 m/s eastward current sweeps the boat out of a window loaded 0.01 deg around its track."""
     tmp = tmp_path_factory.mktemp("swept")
     current_nc(tmp / "cur.nc", _east_current, LAT, LON)
     wind_grib(tmp / "wind.grib2", _west_wind, LAT, LON)
@@ -47,7 +47,7 @@ def swept_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
         "name": "swept_out", "boat": "microtransat_2m4", "origin": {"lat_deg": 45.5, "lon_deg": -50.0},
         "start": {"east_m": 0.0, "north_m": 0.0, "heading_deg": 0.0, "speed_mps": 1.0},
         "environment": {"start_time": START_Z, "wind": {"file": "wind.grib2"},
-                        "current": {"file": "cur.nc", "margin_deg": 0.02}},
+                        "current": {"file": "cur.nc", "margin_deg": 0.01}},
         "waypoints": {"radius_m": 50.0, "points": [{"name": "N1", "lat_deg": 45.8, "lon_deg": -50.0}]},
         "pilot": {"strategy": "layline"}, "duration_s": 3600.0, "seed": 1,
     }
