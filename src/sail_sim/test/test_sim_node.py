@@ -123,14 +123,14 @@ def test_an_implausible_environment_file_is_refused_naming_the_field(node_procs:
 
 
 def test_start_readers_entries_are_checked() -> None:
-    from sail_sim.errors import EnvironmentConfigError
+    from sail_msgs_py.params import ParameterError
     from sail_sim.nodes.sim_params import start_readers
 
     known = ("clock", "sim/odom")
     assert start_readers(["", "clock=3", "/sim/odom = 0"], known) == {"clock": 3, "sim/odom": 0}
     for bad, what in (("clock", "'clock'"), ("sim/wind=1", "'sim/wind=1'"), ("clock=x", "count 'x'"),
                       ("clock=1001", "count '1001'"), ("clock=-1", "count '-1'")):
-        with pytest.raises(EnvironmentConfigError, match=f"parameter 'start_readers': entry .*{what}") as e:
+        with pytest.raises(ParameterError, match=f"parameter 'start_readers': entry .*{what}") as e:
             start_readers([bad], known)
         assert "allowed: 'topic=count' with topic one of clock, sim/odom and count in [0, 1000]" in str(e.value)
 

@@ -21,7 +21,7 @@ from typing import Any
 
 import yaml
 
-from sail_msgs_py.params import ParamSpec, spec_param
+from sail_msgs_py.params import ParameterError, ParamSpec, spec_param
 from sail_sim.env_config import CurrentConfig, GustsConfig, WavesConfig, WindConfig, field_spec
 from sail_sim.errors import EnvironmentConfigError
 
@@ -166,7 +166,8 @@ START_READERS_MAX = 1000
 def start_readers(entries: list[str], known: tuple[str, ...]) -> dict[str, int]:
     """Parse the ``start_readers`` parameter: ``'topic=count'`` entries (relative names, as in ``known``)
     into ``{topic: count}``; empty entries are skipped. A malformed entry, an unknown topic or a count
-    outside [0, :data:`START_READERS_MAX`] raises :class:`EnvironmentConfigError` naming it and what is allowed."""
+    outside [0, :data:`START_READERS_MAX`] raises :class:`~sail_msgs_py.params.ParameterError` naming it and
+    what is allowed."""
     out: dict[str, int] = {}
     for raw in entries:
         entry = str(raw).strip()
@@ -176,13 +177,12 @@ def start_readers(entries: list[str], known: tuple[str, ...]) -> dict[str, int]:
         topic = topic.strip().lstrip("/")
         allowed = f"allowed: 'topic=count' with topic one of {', '.join(known)} and count in [0, {START_READERS_MAX}]"
         if not sep or topic not in known:
-            raise EnvironmentConfigError(f"parameter 'start_readers': entry {entry!r} is not valid; {allowed}")
+            raise ParameterError(f"parameter 'start_readers': entry {entry!r} is not valid; {allowed}")
         try:
             n = int(count)
         except ValueError:
             n = -1
         if not 0 <= n <= START_READERS_MAX:
-            raise EnvironmentConfigError(f"parameter 'start_readers': entry {entry!r} has count {count.strip()!r}; "
-                                         f"{allowed}")
+            raise ParameterError(f"parameter 'start_readers': entry {entry!r} has count {count.strip()!r}; {allowed}")
         out[topic] = n
     return out
