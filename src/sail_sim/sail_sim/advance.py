@@ -30,6 +30,19 @@ kernel_cache.ensure_fresh()
 
 
 @njit(cache=True)
+def gusted_wind(t: float, wind_base: np.ndarray, gust_speed_mps: np.ndarray, gust_dir_rad: np.ndarray,
+                gust_dt_s: float, out: np.ndarray) -> None:
+    """The gusted wind at ``t`` into ``out`` (N, 2): :meth:`sail_sim.wind.GaussMarkovGusts.at` (linear
+    interpolation of the grid, the same operations in the same order) then :func:`sail_sim.wind.apply_gust`."""
+    x = max(t, 0.0) / gust_dt_s
+    k = int(x)
+    f = x - k
+    gs = gust_speed_mps[k] * (1.0 - f) + gust_speed_mps[k + 1] * f
+    gd = gust_dir_rad[k] * (1.0 - f) + gust_dir_rad[k + 1] * f
+    apply_gust(wind_base, gs, gd, out)
+
+
+@njit(cache=True)
 def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd: np.ndarray, sheet_cmd: np.ndarray,
                 sheet: np.ndarray, wind_base: np.ndarray, gust_speed_mps: np.ndarray, gust_dir_rad: np.ndarray,
                 gust_dt_s: float, wind_buf: np.ndarray, current: np.ndarray, wave: np.ndarray, t: float, dt: float,
@@ -50,13 +63,8 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
     gusts = gust_speed_mps.size > 0
     w = wind_base
     for j in range(n_steps):
-        if gusts:  # GaussMarkovGusts.at(t): the same operations, in the same order
-            x = max(t, 0.0) / gust_dt_s
-            k = int(x)
-            f = x - k
-            gs = gust_speed_mps[k] * (1.0 - f) + gust_speed_mps[k + 1] * f
-            gd = gust_dir_rad[k] * (1.0 - f) + gust_dir_rad[k + 1] * f
-            apply_gust(wind_base, gs, gd, wind_buf)
+        if gusts:
+            gusted_wind(t, wind_base, gust_speed_mps, gust_dir_rad, gust_dt_s, wind_buf)
             w = wind_buf
         rk4_step(state, rudder, rudder_cmd, sheet_cmd, sheet, w, current, wave, t, dt, P, scratch)
         t = t + dt
@@ -68,12 +76,7 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
         if rec_t.size > 0:
             w_now = wind_base
             if gusts:
-                x = max(t, 0.0) / gust_dt_s
-                k = int(x)
-                f = x - k
-                gs = gust_speed_mps[k] * (1.0 - f) + gust_speed_mps[k + 1] * f
-                gd = gust_dir_rad[k] * (1.0 - f) + gust_dir_rad[k + 1] * f
-                apply_gust(wind_base, gs, gd, wind_buf)
+                gusted_wind(t, wind_base, gust_speed_mps, gust_dir_rad, gust_dt_s, wind_buf)
                 w_now = wind_buf
             rec_t[j] = t
             batch_outputs(state, rudder, sheet, w_now, current, wave, t, P, rec[j])
