@@ -200,6 +200,7 @@ def main() -> int:
     ap.add_argument("--verbose", action="store_true", help="print every trial's CPU use per node")
     ap.add_argument("--keep", action="store_true", help="keep the run folders (logs, bags) and print where")
     ap.add_argument("--lockstep-only", action="store_true", help="only the lock-step measurement")
+    ap.add_argument("--skip-lockstep", action="store_true", help="no lock-step measurement")
     ap.add_argument("--live", action="store_true",
                     help="run the live view too, with a reading and a never-reading client on every topic")
     args = ap.parse_args()
@@ -247,7 +248,8 @@ def main() -> int:
                 print("    overruns: " + ", ".join(f"{k} {v}" for k, v in sorted(ov.items()) if v))
         if ok:
             best = (rtf, trial)
-    lockstep(base, args.mission)
+    if not args.skip_lockstep:
+        lockstep(base, args.mission)
     if args.keep:
         print(f"run folders kept in {base}")
     if best is None:

@@ -24,6 +24,12 @@ from sail_msgs_py.params import params_yaml
 from sail_msgs_py.procs import NodeProcess, ProcessGroup, ros_env
 from sail_msgs_py.rosutil import READY_PATTERN
 
+OBSERVER_NICE = 10
+"""The nice value of the nodes that only watch (the bag recorder, the live view): under CPU contention the
+simulator, the sensors and the pilot run first (a missed pilot period costs the run; an observer that runs
+a few milliseconds later only takes a larger batch from its queues). 10 weighs a process at about a tenth
+of a nice-0 one in Linux's scheduler."""
+
 
 class NodeDiedError(BringupError):
     """A node process of the graph exited while the graph was running."""
@@ -55,6 +61,10 @@ class NodeSpec:
     """The node reads the ROS clock (timers, stamps from ``now()``): it gets the launch's ``use_sim_time``.
     False for a node that never reads it (the sensor emulators stamp from the odometry they get), which then
     runs without sim time and so without a ``/clock`` subscription (one reader fewer at every clock tick)."""
+
+    nice: int = 0
+    """CPU priority below the others' (0-19): the observers that may fall behind (the recorder, the live
+    view) run at :data:`OBSERVER_NICE`, so that they never delay the simulator, the sensors or the pilot."""
 
     def ros_args(self, params_file: Path) -> list[str]:
         if not self.ros:
@@ -117,7 +127,7 @@ class GraphLaunch:
             if (names is not None and s.name not in names) or s.name in self.procs:
                 continue
             args = s.ros_args(files[s.name]) if s.ros else list(s.extra_args)
-            self.procs[s.name] = self.group.start_python(s.name, s.module, args, env=self.env)
+            self.procs[s.name] = self.group.start_python(s.name, s.module, args, env=self.env, nice=s.nice)
 
     def check_alive(self) -> None:
         """Raise :class:`NodeDiedError` for the first node that has exited."""

@@ -35,8 +35,13 @@ def byte_order(data: bytes | bytearray | memoryview) -> str:
     return order
 
 
-def header_stamp_s(data: bytes | bytearray | memoryview) -> float:
+def header_stamp_ns(data: bytes | bytearray | memoryview) -> int:
     """The ``header.stamp`` of a serialized stamped message (first field a std_msgs/Header, or a
-    ``rosgraph_msgs/Clock``), s: integer nanoseconds over 1e9, as :func:`sail_msgs_py.msgconv.stamp_to_s`."""
+    ``rosgraph_msgs/Clock``), integer nanoseconds."""
     sec, nanosec = (_STAMP_LE if byte_order(data) == "<" else _STAMP_BE).unpack_from(data, 4)
-    return (int(sec) * 1_000_000_000 + int(nanosec)) / 1_000_000_000
+    return int(sec) * 1_000_000_000 + int(nanosec)
+
+
+def header_stamp_s(data: bytes | bytearray | memoryview) -> float:
+    """:func:`header_stamp_ns` in s: integer nanoseconds over 1e9, as :func:`sail_msgs_py.msgconv.stamp_to_s`."""
+    return header_stamp_ns(data) / 1_000_000_000

@@ -41,11 +41,38 @@ DEATH_SIGNAL = signal.SIGTERM
 finalises its bag."""
 
 
-def trampoline_argv(parent_pid: int, module: str | None, argv: Sequence[str]) -> list[str]:
+MAX_NICE = 19
+"""The lowest CPU priority (highest nice value) Linux has."""
+
+
+def trampoline_argv(parent_pid: int, module: str | None, argv: Sequence[str], nice: int = 0) -> list[str]:
     """The command line that runs ``module`` (with ``argv`` as its arguments), or the program ``argv``,
-    under this trampoline, with this interpreter."""
+    under this trampoline, with this interpreter; ``nice`` > 0 runs it at a lower CPU priority
+    (:func:`lower_priority`)."""
+    if not 0 <= nice <= MAX_NICE:
+        raise ValueError(f"nice {nice} is outside 0-{MAX_NICE} (a child can only be given a lower priority)")
     head = [sys.executable, "-m", __name__, "--parent", str(parent_pid)]
+    if nice:
+        head += ["--nice", str(nice)]
     return [*head, "-m", module, *argv] if module is not None else [*head, "--", *argv]
+
+
+def lower_priority(nice: int) -> None:
+    """Give this process (all the threads it will start) the CPU priority of ``nice`` (0-19, no privilege).
+
+    Linux keeps a nice value per thread (threads inherit their creator's), and with autogroup scheduling
+    (``/proc/sys/kernel/sched_autogroup_enabled``) it shares the CPU between *sessions* first: every
+    supervised child is a session of its own, so the session's nice (``/proc/self/autogroup``) is what
+    ranks it against the others. Both are set; either may be missing (not Linux, no autogroup).
+    """
+    if nice <= 0:
+        return
+    os.nice(nice)
+    try:
+        with open("/proc/self/autogroup", "w") as f:
+            f.write(str(nice))
+    except OSError:  # no autogroup in this kernel: the thread nice alone ranks it
+        pass
 
 
 def die_with_parent(parent_pid: int) -> bool:
@@ -61,11 +88,12 @@ def die_with_parent(parent_pid: int) -> bool:
     return os.getppid() == parent_pid
 
 
-USAGE = """usage: python -m sail_msgs_py.lifeline --parent PID -m MODULE [ARGS...]
-       python -m sail_msgs_py.lifeline --parent PID -- PROGRAM [ARGS...]
+USAGE = """usage: python -m sail_msgs_py.lifeline --parent PID [--nice N] -m MODULE [ARGS...]
+       python -m sail_msgs_py.lifeline --parent PID [--nice N] -- PROGRAM [ARGS...]
 
 Run MODULE as __main__ (like python -m), or exec PROGRAM, so that it gets SIGTERM when this
-process's parent dies; it stops at once if its parent is not (or no longer) PID.
+process's parent dies; it stops at once if its parent is not (or no longer) PID. --nice N (0-19)
+runs it at a lower CPU priority.
 """
 
 
@@ -75,6 +103,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args[:1] in (["-h"], ["--help"]):
         print(USAGE, end="")
         return 0
+    nice = 0
+    if len(args) >= 4 and args[2] == "--nice":
+        if not args[3].isdigit() or int(args[3]) > MAX_NICE:
+            print(USAGE + f"lifeline: error: --nice {args[3]!r}: allowed 0-{MAX_NICE}", file=sys.stderr)
+            return 2
+        nice, args = int(args[3]), args[:2] + args[4:]
     if len(args) < 4 or args[0] != "--parent" or not args[1].isdigit() or args[2] not in ("-m", "--"):
         print(USAGE + f"lifeline: error: bad arguments {args[:4]!r}", file=sys.stderr)
         return 2
@@ -83,6 +117,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not die_with_parent(parent):
         print(f"lifeline: parent {parent} is gone; not starting {module or rest[0]}", file=sys.stderr)
         return 128 + int(DEATH_SIGNAL)
+    lower_priority(nice)
     if module is None:
         try:
             os.execvp(rest[0], rest)

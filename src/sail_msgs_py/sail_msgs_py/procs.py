@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from sail_msgs_py.errors import ProcessError
-from sail_msgs_py.lifeline import trampoline_argv
+from sail_msgs_py.lifeline import MAX_NICE, trampoline_argv
 
 DISCOVERY_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
 DOMAIN_ENV = "ROS_DOMAIN_ID"
@@ -63,8 +63,10 @@ class NodeProcess:
         env: Mapping[str, str] | None = None,
         cwd: Path | None = None,
         module: str | None = None,
+        nice: int = 0,
     ) -> None:
-        """``argv`` is the program and its arguments, or with ``module`` the module's arguments only."""
+        """``argv`` is the program and its arguments, or with ``module`` the module's arguments only;
+        ``nice`` (0-19) > 0 runs it at a lower CPU priority (:func:`sail_msgs_py.lifeline.lower_priority`)."""
         self.name = name
         self.module = module
         self.argv = [sys.executable, "-m", module, *argv] if module is not None else list(argv)
@@ -72,6 +74,10 @@ class NodeProcess:
         self.log_path = Path(log_path)
         self.env = dict(env) if env is not None else ros_env()
         self.cwd = cwd
+        if not 0 <= nice <= MAX_NICE:
+            raise ProcessError(f"{name}: nice {nice} is outside 0-{MAX_NICE} (a child can only be given a lower "
+                               "priority)")
+        self.nice = nice
         self._popen: subprocess.Popen[bytes] | None = None
 
     @classmethod
@@ -96,7 +102,7 @@ class NodeProcess:
                                    f"(nor found on PATH)")
         self.log_path.parent.mkdir(parents=True, exist_ok=True)
         # the child dies with this process (lifeline); start_new_session is done by subprocess in C
-        argv = trampoline_argv(os.getpid(), self.module, self._args)
+        argv = trampoline_argv(os.getpid(), self.module, self._args, self.nice)
         with open(self.log_path, "wb") as log:
             try:
                 self._popen = subprocess.Popen(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -128,6 +129,36 @@ def test_lifeline_does_not_start_an_orphan_and_explains_its_arguments() -> None:
     assert res.returncode == 143 and "started" not in res.stdout
     assert "lifeline: parent 1 is gone; not starting" in res.stderr
     res = subprocess.run([*lifeline, "--parent", "x", "-m"], capture_output=True, text=True, timeout=60)
-    assert res.returncode == 2 and "usage: python -m sail_msgs_py.lifeline --parent PID -m MODULE" in res.stderr
+    assert res.returncode == 2 and "usage: python -m sail_msgs_py.lifeline --parent PID [--nice N] -m MODULE" \
+        in res.stderr
+    res = subprocess.run([*lifeline, "--parent", "1", "--nice", "25", "--", "true"], capture_output=True, text=True,
+                         timeout=60)
+    assert res.returncode == 2 and "--nice '25': allowed 0-19" in res.stderr
     res = subprocess.run([*lifeline, "--help"], capture_output=True, text=True, timeout=60)
     assert res.returncode == 0 and "SIGTERM" in res.stdout
+
+
+NICE_REPORT = (
+    "import os, threading\n"
+    "box = []\n"
+    "t = threading.Thread(target=lambda: box.append(os.getpriority(os.PRIO_PROCESS, 0)))\n"
+    "t.start(); t.join()\n"
+    "group = open('/proc/self/autogroup').read().split()[-1] if os.path.exists('/proc/self/autogroup') else 'none'\n"
+    "print('nice', os.nice(0), 'thread', box[0], 'autogroup', group, flush=True)\n"
+)
+
+
+def test_a_process_started_with_nice_runs_every_thread_at_that_priority(tmp_path: Path) -> None:
+    with ProcessGroup(tmp_path) as group:
+        low = group.start_exe("low", [sys.executable, "-c", NICE_REPORT], nice=10)
+        plain = group.start_exe("plain", [sys.executable, "-c", NICE_REPORT])
+        for p in (low, plain):
+            p.wait_for_log(r"autogroup \S+", 60)
+    own = os.nice(0)
+    low_words, plain_words = low.log_text().split(), plain.log_text().split()
+    assert low_words[1] == str(min(19, own + 10)) and low_words[3] == low_words[1]  # a thread inherits it
+    assert plain_words[1] == str(own) and plain_words[3] == str(own)
+    if low_words[5] != "none":  # autogroup scheduling: the child's session has the lower priority too
+        assert low_words[5] == "10" and plain_words[5] == "0"
+    with pytest.raises(ProcessError, match="nice 20 is outside 0-19"):
+        NodeProcess("bad", ["true"], tmp_path / "bad.log", nice=20)

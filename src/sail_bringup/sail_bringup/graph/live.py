@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from sail_bringup.graph.registry import NODES
-from sail_bringup.launch import NodeSpec
+from sail_bringup.launch import OBSERVER_NICE, NodeSpec
 from sail_bringup.live.server import DEFAULT_HOST
 from sail_msgs_py.params import validate
 
@@ -31,7 +31,7 @@ def live_spec(port: int, host: str = DEFAULT_HOST, world: Any = None, namespace:
     info = NODES[LIVE_NODE]
     checked = validate(info.specs(), values, where=LIVE_NODE)
     return NodeSpec(LIVE_NODE, info.module, checked, package=info.package, executable=info.name,
-                    namespace=namespace)
+                    namespace=namespace, nice=OBSERVER_NICE, sim_time=False)  # it reads /clock itself
 
 
 def live_url(port: int, host: str = DEFAULT_HOST) -> str:
@@ -40,13 +40,14 @@ def live_url(port: int, host: str = DEFAULT_HOST) -> str:
             f"import the layout {LAYOUT} once)")
 
 
-def live_ros_args(port: int, host: str = DEFAULT_HOST, scene: bool = True, use_sim_time: bool = True) -> list[str]:
-    """``--ros-args`` of a ``foxglove_node`` started by hand (``sailbot live``, ``sailbot bag play --live``)."""
+def live_ros_args(port: int, host: str = DEFAULT_HOST, scene: bool = True, sim_time: bool = True) -> list[str]:
+    """``--ros-args`` of a ``foxglove_node`` started by hand (``sailbot live``, ``sailbot bag play --live``);
+    ``sim_time``: it follows ``/clock`` (read by the node itself: ``use_sim_time`` stays false)."""
     return ["--ros-args", "-p", f"port:={int(port)}", "-p", f"host:={host}", "-p", f"scene:={str(scene).lower()}",
-            "-p", f"use_sim_time:={str(use_sim_time).lower()}"]
+            "-p", f"sim_time:={str(sim_time).lower()}"]
 
 
-def start_live_process(group: Any, port: int, scene: bool = True, use_sim_time: bool = True,
+def start_live_process(group: Any, port: int, scene: bool = True, sim_time: bool = True,
                        timeout_s: float = 60.0) -> Any:
     """Start ``foxglove_node`` in its own process (in ``group``, a ProcessGroup, which logs it to its
     ``log_dir``) and wait until it serves; a BringupError with its last log lines if it does not."""
@@ -54,7 +55,7 @@ def start_live_process(group: Any, port: int, scene: bool = True, use_sim_time: 
     from sail_msgs_py.rosutil import READY_PATTERN
 
     proc = group.start_python(LIVE_NODE, NODES[LIVE_NODE].module,
-                              live_ros_args(port, scene=scene, use_sim_time=use_sim_time))
+                              live_ros_args(port, scene=scene, sim_time=sim_time), nice=OBSERVER_NICE)
     try:
         proc.wait_for_log(READY_PATTERN, timeout_s)
     except Exception:

@@ -20,7 +20,7 @@ import yaml
 
 from sail_bringup.engine.world import World
 from sail_bringup.graph.registry import NODES, nodes_with_role
-from sail_bringup.launch import NodeSpec
+from sail_bringup.launch import OBSERVER_NICE, NodeSpec
 from sail_msgs_py import topics
 from sail_msgs_py.params import validate
 
@@ -103,6 +103,20 @@ def clock_period_s(world: World, rtf: float) -> float:
     return _common_period_s(grids, float(world.sim.dt_s), cap)
 
 
+def clock_phase_s(world: World, rtf: float) -> float:
+    """Where the free-running ``/clock`` grid sits: the pilot's ``input_delay_s`` past each multiple of the
+    clock period (on the physics step), so that a pilot task due at t (a multiple of the period) runs at the
+    tick t + ``input_delay_s``, exactly its due time plus the delay, rather than at the next multiple.
+
+    At 50x on the default mission the clock period is 0.25 s and the delay 0.1 s: on the plain grid a compass
+    task due at 16.0 runs at 16.25 (0.15 s late), and a pilot node that misses one tick (5 ms of wall time)
+    runs it 0.40 s late, two ticks 0.65 s, a missed 0.5 s period. On the shifted grid it runs at 16.1 (on
+    time) and only a third missed tick is a missed period."""
+    delay = next(float(p.default) for p in NODES["guidance_node"].specs() if p.name == "input_delay_s")
+    period, dt = clock_period_s(world, rtf), float(world.sim.dt_s)
+    return round(math.fmod(delay, period) / dt) * dt
+
+
 def _spec(name: str, values: dict[str, Any], **kw: Any) -> NodeSpec:
     info = NODES[name]
     checked = validate(info.specs(), values, where=name)  # a bad value fails here, before anything starts
@@ -141,12 +155,13 @@ def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = Tru
         "track_enu_m": [float(x) for p in m.field_site().track_enu_m for x in p],
         # free-running message rates (lock-step publishes every step that a node needs instead)
         "publish_period_s": truth_period_s(world, rtf), "clock_period_s": clock_period_s(world, rtf),
+        "clock_phase_s": clock_phase_s(world, rtf) if pilot_nodes else 0.0,
     }
     dt = float(world.sim.dt_s)
     lock: dict[str, Any] = {}
     if lockstep_row_period_s is not None:
         lock = {"lockstep": True, "lockstep_dt_s": dt}
-        sim.update(lockstep=True, lockstep_sensors=list(SENSOR_NODES.values()),
+        sim.update(lockstep=True, clock_phase_s=0.0, lockstep_sensors=list(SENSOR_NODES.values()),
                    lockstep_pilots=[*PILOT_NODES, MONITOR_NODE],
                    lockstep_row_period_s=float(lockstep_row_period_s), lockstep_end_s=float(m.duration_s))
     specs = [_spec("sim_node", sim, namespace=namespace)]
@@ -194,7 +209,9 @@ def recorder_spec(bag_dir: Path, namespace: str = "") -> NodeSpec:
     """The bag recorder, recording every topic (``-a``) but ``/clock``, finalised last at shutdown.
 
     ``/clock`` is the costliest topic and carries nothing the bag's own time lacks:
-    ``sailbot bag play --clock`` publishes it again from the bag's time.
+    ``sailbot bag play --clock`` publishes it again from the bag's time. It runs at a lower CPU priority
+    (:data:`~sail_bringup.launch.OBSERVER_NICE`): its queues absorb the delay.
     """
     return NodeSpec(RECORDER, "sail_bringup.bag.recorder_node", {}, package="sail_bringup", executable=RECORDER,
-                    namespace=namespace, extra_args=["-o", str(bag_dir), "-a", "-x", "^/clock$", "--overwrite"])
+                    namespace=namespace, extra_args=["-o", str(bag_dir), "-a", "-x", "^/clock$", "--overwrite"],
+                    nice=OBSERVER_NICE)

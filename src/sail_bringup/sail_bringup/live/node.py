@@ -5,10 +5,17 @@
   :class:`sail_bringup.bag.discovery.TopicDiscovery`), with the ros2msg
   schema the bag writer uses; a raw rclpy subscription is opened when the
   first client subscribes to it and closed when the last one leaves, and its
-  CDR bytes go to the clients untouched.
-- Time: the node clock (simulated time under ``use_sim_time``) is broadcast
-  every ``time_period_s`` of wall time, so Foxglove's clock follows the
-  simulation at any real-time factor.
+  CDR bytes go to the clients untouched. The subscriptions sit in a
+  :class:`~sail_bringup.bag.inbox.RawInbox` (a private node no executor
+  wakes up for) and are emptied every ``forward_period_s`` of wall time: the
+  cost is one Python call per message, not one executor round, and the graph
+  is not woken up more often by a client that subscribes to everything.
+- Time: with ``sim_time`` (the default) the node reads ``/clock`` itself, in
+  its inbox (not through rclpy's time source, which would wake the executor
+  at every tick), and the latest clock is broadcast every ``time_period_s`` of
+  wall time, so Foxglove's clock follows the simulation at any real-time
+  factor; messages are logged with it. Without ``sim_time``: the wall clock.
+  The node itself runs without ``use_sim_time`` (its timers are on wall time).
 - From clients: a ``nav_msgs/Path`` on ``/mission/waypoints`` is published
   (latched) for the pilot; every ROS service of the graph (``/sim/pause``...)
   is offered as a Foxglove service; parameters are read and set through the
@@ -33,12 +40,15 @@ from typing import Any
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from sail_bringup.bag.discovery import TopicDiscovery, drain, msg_class
+from sail_bringup.bag.discovery import TopicDiscovery, msg_class
+from sail_bringup.bag.inbox import RawInbox
 from sail_bringup.bag.qos import recording_choice
 from sail_bringup.live.calls import IGNORED_SERVICE_PREFIXES, NodeCalls, ParameterCaller, ServiceCaller
 from sail_bringup.live.server import DEFAULT_HOST, DEFAULT_PORT, WRITABLE, ClientGate, LiveServer
-from sail_bringup.viz.node import RAW_TOPICS, SCENE_SPECS, SceneAdapter
+from sail_bringup.viz.node import SCENE_SPECS, SCENE_TOPICS, SceneAdapter
 from sail_msgs_py import topics
+from sail_msgs_py.cdr import header_stamp_ns
+from sail_msgs_py.errors import CdrError
 from sail_msgs_py.params import ParamSpec, declare_params
 from sail_msgs_py.rosutil import spin_node
 
@@ -54,8 +64,13 @@ LIVE_SPECS = [
               "s", 0.05, 60.0),
     ParamSpec("time_period_s", 0.05, "wall time between two broadcasts of the node's (simulated) time", "s",
               0.005, 10.0),
-    ParamSpec("queue_depth", 10, "depth of each forwarding subscription", "", 1, 100000),
+    ParamSpec("forward_period_s", 0.01, "wall time between two takes of what arrived on the forwarded topics "
+              "(the added latency)", "s", 0.001, 1.0),
+    ParamSpec("queue_depth", 100, "depth of each forwarding subscription: the messages of one topic kept between "
+              "two takes (older ones are dropped)", "", 1, 100000),
     ParamSpec("scene", True, "also publish the scene on /viz/scene"),
+    ParamSpec("sim_time", True, "stamp and broadcast the latest /clock (read by this node; false: the wall "
+              "clock). Leave use_sim_time false: this node follows /clock without rclpy's time source"),
 ]
 SPECS = LIVE_SPECS + SCENE_SPECS
 
@@ -79,20 +94,26 @@ class FoxgloveNode(Node):
         self.service_caller = ServiceCaller(self.calls)
         self._types: dict[str, str] = {}
         self._offered: dict[str, list[Any]] = {}
-        self._subs: dict[str, Any] = {}
         self._pubs = {t: self.create_publisher(msg_class(m), t.lstrip("/"), topics.LATCHED_QOS.to_rclpy())
                       for t, m in WRITABLE.items()}
         self._clock = self.get_clock()
         self.server = LiveServer(self._gate(), str(v["host"]), int(v["port"]), int(v["message_backlog"]))
+        self.inbox = RawInbox(NODE_NAME + "_inbox", self.context)
         self.discovery = TopicDiscovery(self, lambda t: not exclude.search(t), self._advertise, "forwarded")
         wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(float(v["forward_period_s"]), self.inbox.poll, clock=wall)
         self.create_timer(float(v["discovery_period_s"]), self._discover, clock=wall)
         self.create_timer(float(v["time_period_s"]), self._broadcast_time, clock=wall)
         self.scene = SceneAdapter(self, v, subscribe=False) if v["scene"] else None
-        self._scene_topics = {t.name for t in RAW_TOPICS} if self.scene is not None else set()
+        self._scene_topics = {t.name for t in SCENE_TOPICS} if self.scene is not None else set()
         """Topics this node subscribes to whatever the clients do: the scene's ground truth."""
         self._t0 = time.monotonic()
         self._last_time_ns = -1
+        self._clock_ns = 0
+        """The latest /clock (ns; 0 before the first)."""
+        self._sim_time = bool(v["sim_time"])
+        if self._sim_time:
+            self.inbox.open(topics.CLOCK.name, topics.CLOCK.msg_class(), topics.CLOCK.qos.to_rclpy(), self._on_clock)
         self._discover()
         from sail_bringup.graph.live import live_url
 
@@ -130,32 +151,23 @@ class FoxgloveNode(Node):
         return bool(self.server.subscribers(topic)) or topic in self._scene_topics
 
     def _open(self, topic: str) -> None:
-        if topic in self._subs or topic not in self._types or not self._wanted(topic):
+        if topic in self.inbox or topic not in self._types or not self._wanted(topic):
             return
         spec = recording_choice(self._offered[topic], int(self.values["queue_depth"]))
-        server, clock = self.server, self._clock
+        server, now_ns = self.server, self.now_ns
         scene = self.scene if topic in self._scene_topics else None
 
         def one(data: bytes) -> None:
             if scene is not None:
                 scene.feed(topic, data)
             if server.subscribers(topic):
-                server.forward(topic, data, clock.now().nanoseconds)
+                server.forward(topic, data, now_ns())
 
-        def on_message(data: bytes) -> None:
-            one(data)
-            sub = self._subs.get(topic)
-            if sub is not None:
-                drain(sub, one)
-
-        self._subs[topic] = self.create_subscription(msg_class(self._types[topic]), topic, on_message,
-                                                     spec.to_rclpy(), raw=True)
+        self.inbox.open(topic, msg_class(self._types[topic]), spec.to_rclpy(), one)
 
     def _close(self, topic: str) -> None:
-        sub = self._subs.get(topic)
-        if sub is not None and not self._wanted(topic):
-            del self._subs[topic]
-            self.destroy_subscription(sub)
+        if not self._wanted(topic):
+            self.inbox.close(topic)
 
     def _discover(self) -> None:
         self.discovery.poll()
@@ -169,8 +181,18 @@ class FoxgloveNode(Node):
                 self.get_logger().warning(f"service {name} [{types[0]}] not offered: {exc}")
                 self.server.skip_service(name)
 
+    def _on_clock(self, data: bytes) -> None:
+        try:
+            self._clock_ns = header_stamp_ns(data)
+        except CdrError as exc:
+            self.get_logger().warning(f"/clock message not decoded: {exc}", throttle_duration_sec=5.0)
+
+    def now_ns(self) -> int:
+        """The latest /clock with ``sim_time``, else the node's (wall) clock, ns."""
+        return self._clock_ns if self._sim_time else self._clock.now().nanoseconds
+
     def _broadcast_time(self) -> None:
-        now = self._clock.now().nanoseconds
+        now = self.now_ns()
         if now != self._last_time_ns and now > 0:
             self.server.broadcast_time(now)
             self._last_time_ns = now
@@ -185,6 +207,7 @@ class FoxgloveNode(Node):
     def close(self) -> None:
         print(self.report(), flush=True)
         self.server.stop()
+        self.inbox.destroy()
 
 
 def main(args: list[str] | None = None) -> None:

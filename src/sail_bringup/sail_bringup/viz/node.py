@@ -29,8 +29,12 @@ from sail_msgs_py.errors import CdrError
 from sail_msgs_py.params import ParamSpec
 
 VIZ_SCENE = topics.VIZ_SCENE
-RAW_TOPICS = (topics.SIM_ODOM, topics.SIM_JOINT_STATES, topics.SIM_TRUE_WIND, topics.SIM_CURRENT)
-"""The ground truth the scene keeps as serialized bytes (the latest message of each)."""
+RAW_TOPICS = (topics.SIM_ODOM, topics.SIM_JOINT_STATES, topics.SIM_TRUE_WIND, topics.SIM_CURRENT,
+              topics.PILOT_DESIRED_HEADING)
+"""What the scene keeps as serialized bytes (the latest message of each, decoded when a scene is drawn)."""
+SCENE_TOPICS = (*RAW_TOPICS, topics.MISSION_WAYPOINTS, topics.PILOT_STATUS)
+"""Every topic the scene reads; the marks and guidance's status are decoded as they come (several nodes
+publish a status: the latest one is not always guidance's)."""
 SCENE_SPECS = [
     ParamSpec("scene_period_s", 0.2, "wall time between /viz/scene arrays (5 Hz at any real-time factor)", "s",
               0.02, 60.0),
@@ -61,7 +65,7 @@ class SceneAdapter:
     """See the module docstring; ``values`` are the node's :data:`SCENE_SPECS` values."""
 
     def __init__(self, node: Any, values: dict[str, Any], subscribe: bool = True) -> None:
-        """``subscribe`` False: the host node already subscribes to :data:`RAW_TOPICS` (raw) and passes
+        """``subscribe`` False: the host node subscribes to :data:`SCENE_TOPICS` (raw) itself and passes
         each message to :meth:`feed` (``foxglove_node`` does, so each message crosses DDS once)."""
         from rclpy.clock import Clock, ClockType
 
@@ -75,26 +79,30 @@ class SceneAdapter:
         self.latest: dict[str, bytes] = {}
         self.marks: list[tuple[float, float]] = []
         self.active_index: int | None = None
-        self.desired_yaw: float | None = None
         self.published = 0
+        self._decoded: dict[str, tuple[topics.Topic, Any]] = {
+            topics.MISSION_WAYPOINTS.name: (topics.MISSION_WAYPOINTS, self._on_marks),
+            topics.PILOT_STATUS.name: (topics.PILOT_STATUS, self._on_status)}
         self.pub = node.create_publisher(VIZ_SCENE.msg_class(), VIZ_SCENE.relative, VIZ_SCENE.qos.to_rclpy())
         self.pub_figures = {t.name: node.create_publisher(t.msg_class(), t.relative, t.qos.to_rclpy())
                             for t in (topics.VIZ_SOG, topics.VIZ_VMG, topics.VIZ_HEADING)}
 
         if subscribe:
-            for t in RAW_TOPICS:
+            for t in SCENE_TOPICS:
                 node.create_subscription(t.msg_class(), t.relative, lambda d, n=t.name: self.feed(n, d),
                                          t.qos.to_rclpy(), raw=True)
-        for t, cb in ((topics.MISSION_WAYPOINTS, self._on_marks), (topics.PILOT_STATUS, self._on_status),
-                      (topics.PILOT_DESIRED_HEADING, self._on_desired)):
-            node.create_subscription(t.msg_class(), t.relative, cb, t.qos.to_rclpy())
         node.create_timer(float(values["scene_period_s"]), self.publish,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def feed(self, topic: str, data: bytes) -> None:
-        """One serialized message of a :data:`RAW_TOPICS` topic (by its contract name)."""
+        """One serialized message of a :data:`SCENE_TOPICS` topic (by its contract name)."""
         if topic == topics.SIM_ODOM.name:
             self._on_odom(data)
+        elif topic in self._decoded:
+            from rclpy.serialization import deserialize_message
+
+            t, handle = self._decoded[topic]
+            handle(deserialize_message(data, t.msg_class()))
         else:
             self.latest[topic] = data
 
@@ -123,9 +131,6 @@ class SceneAdapter:
                 except (KeyError, ValueError):
                     self.active_index = None
 
-    def _on_desired(self, msg: Any) -> None:
-        self.desired_yaw = float(msg.data)
-
     def state(self) -> SceneState | None:
         """The latest state (None before the first odometry)."""
         from rclpy.serialization import deserialize_message
@@ -143,6 +148,7 @@ class SceneAdapter:
         yaw = state.yaw_enu_rad
         vel = (math.cos(yaw) * tw.linear.x - math.sin(yaw) * tw.linear.y,
                math.sin(yaw) * tw.linear.x + math.cos(yaw) * tw.linear.y)
+        desired = latest(topics.PILOT_DESIRED_HEADING)
         joints = latest(topics.SIM_JOINT_STATES)
         ang = dict(zip(joints.name, joints.position, strict=False)) if joints is not None else {}
         wind, cur = latest(topics.SIM_TRUE_WIND), latest(topics.SIM_CURRENT)
@@ -154,7 +160,7 @@ class SceneAdapter:
             true_wind_enu_mps=(wind.vector.x, wind.vector.y) if wind is not None else None,
             current_enu_mps=(cur.vector.x, cur.vector.y) if cur is not None else None,
             marks=[(e, n, r[i]) for i, (e, n) in enumerate(self.marks)], active_index=self.active_index,
-            desired_yaw_enu_rad=self.desired_yaw,
+            desired_yaw_enu_rad=float(desired.data) if desired is not None else None,
             track=list(zip(self.track.data["east_m"], self.track.data["north_m"], strict=True)),
             beat_twa_rad=self.beat, run_twa_rad=self.run,
         )

@@ -1,8 +1,8 @@
 """sim_node: the physics and environment core as a ROS node.
 
 It steps :class:`sail_sim.simulator.Simulator` at ``dt_s``, paced against the
-wall clock by ``real_time_factor``, publishes ``/clock`` (every
-``clock_period_s`` of simulated time), the ground truth ``/sim/accel``,
+wall clock by ``real_time_factor``, publishes ``/clock`` (at t = 0, then at
+``k * clock_period_s + clock_phase_s`` of simulated time), the ground truth ``/sim/accel``,
 ``/sim/true_wind``, ``/sim/current``, ``/sim/joint_states`` and ``/sim/odom`` (every
 ``publish_period_s``, in that order), and applies the latest ``/cmd/rudder`` and ``/cmd/sail``.
 A diverging integration (:mod:`sail_sim.divergence`) stops the node with the simulated time,
@@ -52,6 +52,13 @@ JOINTS = (topics.JOINT_RUDDER, topics.JOINT_SAIL)
 
 LOCKSTEP_RESEND_S = 2.0
 """Lock-step: wall seconds a phase may wait for acknowledgements before its messages are sent again."""
+
+
+def next_clock_s(t_s: float, period_s: float, phase_s: float) -> float:
+    """The first instant ``k * period_s + phase_s`` (k integer) after ``t_s`` (s), with a nanosecond of
+    slack for the sum of steps (with ``phase_s`` 0 and ``t_s`` on the grid: ``t_s + period_s``)."""
+    k = math.floor((t_s - phase_s) / period_s + 1e-9) + 1
+    return k * period_s + phase_s
 
 class SimNode(Node):
     """See the module docstring."""
@@ -311,8 +318,10 @@ class SimNode(Node):
         self.pub_stopped.publish(msgconv.stopped_msg(self.sim.t_s, self.stop_reason))
 
     def _publish_clock(self) -> None:
-        self.pub_clock.publish(wire.clock_cdr(self.sim.t_s))
-        self._next_clock_s = self.sim.t_s + float(self.values["clock_period_s"])
+        t = self.sim.t_s
+        self.pub_clock.publish(wire.clock_cdr(t))
+        self._next_clock_s = next_clock_s(t, float(self.values["clock_period_s"]),
+                                          float(self.values["clock_phase_s"]))
 
     def _publish_truth(self, t_s: float | None = None) -> None:
         """The ground truth now, stamped ``t_s`` (default: the simulator's clock) with

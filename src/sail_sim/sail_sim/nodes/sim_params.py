@@ -57,6 +57,10 @@ SPECS = [
     ParamSpec("publish_period_s", 0.1, "simulated time between ground-truth messages", "s", 0.01, 10.0),
     ParamSpec("clock_period_s", 0.1, "simulated time between /clock messages (the time resolution of every "
                                      "use_sim_time timer in the graph)", "s", 0.001, 1.0),
+    ParamSpec("clock_phase_s", 0.0, "after t = 0, /clock goes out at k * clock_period_s + clock_phase_s (the "
+                                    "launcher sets the pilot's input_delay_s, so that a pilot task due at a "
+                                    "multiple of the period runs at the tick after its due time plus delay)",
+              "s", 0.0, 1.0),
     ParamSpec("paused", False, "start paused (toggle with the std_srvs/SetBool service /sim/pause)"),
     ParamSpec("start_readers", [""], "start (leave the initial pause) only once each of these topics of this node "
                                      "has at least this many matched subscriptions, as 'topic=count' (e.g. "
