@@ -11,11 +11,11 @@ every node, and of the launcher's monitor (this process). Then the lock-step rea
 the whole ``--mission`` in ``--lockstep`` (every node acknowledges every step), simulated seconds
 per wall second between the simulator's start and stop, and whether its summary equals the
 in-process engine's in every shared field (zero divergence).
-every node, and of the launcher's monitor (this process).
 With ``--live`` the live view runs too (``foxglove_node``, as ``sailbot run --live``) with two
 Foxglove clients subscribed to every topic: one reads everything, one never reads after
-subscribing (the slow client the server must drop for). It prints the node's CPU, the
-bytes per second it forwarded, what the reading client received and the outbox-full reports.
+subscribing (the slow client the server must drop for), in a process of their own at the default
+priority. It prints the node's CPU, the bytes per second it forwarded, what the reading client
+received, the clients' CPU and the outbox-full reports.
 Figures, not assertions: the result depends on the machine and its load (printed).
 """
 
@@ -33,6 +33,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import psutil
 
@@ -43,54 +44,86 @@ from sail_bringup.mission import load_mission
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", "83")
 MONITOR = "sailbot run (monitor)"
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 
-class LiveClients(threading.Thread):
-    """Two Foxglove protocol clients (tests/foxglove_client.py) subscribed to every advertised topic:
-    one reads all the time, the other stops reading once subscribed."""
+CLIENTS = "live clients (bench)"
+
+
+class LiveClients:
+    """Two Foxglove protocol clients (tests/foxglove_client.py) subscribed to every advertised topic, in a
+    process of their own (as a Foxglove app would be; its CPU is shown apart): one reads all the time, the
+    other stops reading once subscribed."""
 
     def __init__(self, port: int) -> None:
-        super().__init__(daemon=True)
-        self.url = f"ws://127.0.0.1:{port}"
-        self.stop_flag = threading.Event()
+        import multiprocessing as mp
+
+        ctx = mp.get_context("spawn")
+        self.stop_flag = ctx.Event()
+        self._result = ctx.Queue()
+        self._proc = ctx.Process(target=_clients_main, args=(f"ws://127.0.0.1:{port}", self.stop_flag, self._result),
+                                 daemon=True)
         self.received = 0
         self.received_bytes = 0
         self.error: str | None = None
 
-    def run(self) -> None:
-        import websockets
+    def start(self) -> None:
+        self._proc.start()
+
+    @property
+    def process(self) -> psutil.Process:
+        return psutil.Process(self._proc.pid)
+
+    def join(self, timeout_s: float) -> None:
+        import queue
 
         try:
-            asyncio.run(self._main())
-        except websockets.ConnectionClosed:
-            pass  # the graph (and its server) stopped first: the end of the trial
-        except Exception as exc:  # reported, never raised into the bench
-            self.error = f"{type(exc).__name__}: {exc}"
+            self.received, self.received_bytes, self.error = self._result.get(timeout=timeout_s)
+        except queue.Empty:
+            self.error = f"the client process sent no result in {timeout_s:.0f} s"
+        self._proc.join(5.0)
+        if self._proc.is_alive():
+            self._proc.kill()
 
-    async def _main(self) -> None:
-        from foxglove_client import FoxgloveClient
 
-        reader, idle = FoxgloveClient(self.url), FoxgloveClient(self.url)
-        await reader.connect(180.0)
-        await idle.connect(30.0)
-        subscribed: set[str] = set()
-        idle_done = False
-        while not self.stop_flag.is_set():
-            await reader.pump_until(self.stop_flag.is_set, 0.5)
-            new = [t for t in reader.channels if t not in subscribed]
-            if new:
-                await reader.subscribe(*new)
-                subscribed.update(new)
-            if not idle_done and len(subscribed) >= 15:  # the whole graph is up: subscribe, then never read
-                await idle.pump_until(lambda: len(idle.channels) >= len(subscribed), 5.0)
-                await idle.subscribe(*idle.channels)
-                idle_done = True
-            self.received += len(reader.messages)
-            self.received_bytes += sum(len(m.data) for m in reader.messages)
-            reader.messages.clear()
-        await reader.close()
-        await idle.close()
+def _clients_main(url: str, stop_flag: Any, result: Any) -> None:
+    """The client process: run both clients until ``stop_flag``; put (messages, bytes, error) on ``result``."""
+    import websockets
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    counts = [0, 0]
+    error: str | None = None
+    try:
+        asyncio.run(_clients(url, stop_flag, counts))
+    except websockets.ConnectionClosed:
+        pass  # the graph (and its server) stopped first: the end of the trial
+    except Exception as exc:  # reported, never raised into the bench
+        error = f"{type(exc).__name__}: {exc}"
+    result.put((counts[0], counts[1], error))
+
+
+async def _clients(url: str, stop_flag: Any, counts: list[int]) -> None:
+    from foxglove_client import FoxgloveClient
+
+    reader, idle = FoxgloveClient(url), FoxgloveClient(url)
+    await reader.connect(180.0)
+    await idle.connect(30.0)
+    subscribed: set[str] = set()
+    idle_done = False
+    while not stop_flag.is_set():
+        await reader.pump_until(stop_flag.is_set, 0.5)
+        new = [t for t in reader.channels if t not in subscribed]
+        if new:
+            await reader.subscribe(*new)
+            subscribed.update(new)
+        if not idle_done and len(subscribed) >= 15:  # the whole graph is up: subscribe, then never read
+            await idle.pump_until(lambda: len(idle.channels) >= len(subscribed), 5.0)
+            await idle.subscribe(*idle.channels)
+            idle_done = True
+        counts[0] += len(reader.messages)
+        counts[1] += sum(len(m.data) for m in reader.messages)
+        reader.messages.clear()
+    await reader.close()
+    await idle.close()
 
 
 def free_port() -> int:
@@ -140,9 +173,11 @@ class Trial:
     wall1: float = 0.0
     sim0: float = 0.0
     sim1: float = 0.0
+    extra: dict[str, psutil.Process] = field(default_factory=dict)
+    """Processes measured besides the nodes and this one (the live clients)."""
 
     def snapshot(self) -> dict[str, float]:
-        procs = {**node_processes(self.run_dir), MONITOR: psutil.Process()}
+        procs = {**node_processes(self.run_dir), MONITOR: psutil.Process(), **self.extra}
         return {k: v for k, v in ((k, cpu_s(p)) for k, p in procs.items()) if v is not None}
 
     def observe(self, event: str, sim_s: float) -> None:
@@ -169,7 +204,8 @@ class MemorySampler(threading.Thread):
 
     def run(self) -> None:
         while not self.stop_flag.is_set():
-            for name, p in {**node_processes(self.trial.run_dir), MONITOR: psutil.Process()}.items():
+            for name, p in {**node_processes(self.trial.run_dir), MONITOR: psutil.Process(),
+                            **self.trial.extra}.items():
                 try:
                     rss = p.memory_info().rss
                 except (psutil.NoSuchProcess, psutil.AccessDenied, psutil.ZombieProcess):
@@ -218,6 +254,7 @@ def main() -> int:
         clients = LiveClients(port) if port is not None else None
         if clients is not None:
             clients.start()
+            trial.extra[CLIENTS] = clients.process
         t0 = time.monotonic()
         try:
             run_graph(mission, trial.run_dir, RunOptions(progress=False, plots=False, stop_when_done=False),
@@ -240,7 +277,8 @@ def main() -> int:
             cpu = trial.cpu_percent("foxglove_node")
             print(f"    live: foxglove_node CPU {cpu:.1f} %; {live_report(trial.run_dir)}")
             print(f"    live: the reading client received {clients.received} messages, {clients.received_bytes} "
-                  f"bytes ({clients.received_bytes / max(trial.span_s, 1e-9):.0f} B/s over the simulated span)"
+                  f"bytes ({clients.received_bytes / max(trial.span_s, 1e-9):.0f} B/s over the simulated span); "
+                  f"the clients' process used {trial.cpu_percent(CLIENTS):.1f} % CPU"
                   + (f"; client error: {clients.error}" if clients.error else ""))
         if args.verbose:
             print("    CPU: " + ", ".join(f"{k} {trial.cpu_percent(k):.0f}%" for k in sorted(trial.cpu1)))

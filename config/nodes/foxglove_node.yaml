@@ -15,10 +15,14 @@ foxglove_node:
     discovery_period_s: 0.5
     # wall time between two broadcasts of the node's (simulated) time (s); allowed: float in [0.005, 10] s
     time_period_s: 0.05
-    # depth of each forwarding subscription; allowed: int in [1, 100000]
-    queue_depth: 10
+    # wall time between two takes of what arrived on the forwarded topics (the added latency) (s); allowed: float in [0.001, 1] s
+    forward_period_s: 0.01
+    # depth of each forwarding subscription: the messages of one topic kept between two takes (older ones are dropped); allowed: int in [1, 100000]
+    queue_depth: 100
     # also publish the scene on /viz/scene; allowed: true or false
     scene: true
+    # stamp and broadcast the latest /clock (read by this node; false: the wall clock). Leave use_sim_time false: this node follows /clock without rclpy's time source; allowed: true or false
+    sim_time: true
     # wall time between /viz/scene arrays (5 Hz at any real-time factor) (s); allowed: float in [0.02, 60] s
     scene_period_s: 0.2
     # simulated time between two points of the drawn track (s); allowed: float in [0.01, 3600] s

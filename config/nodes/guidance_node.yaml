@@ -217,3 +217,5 @@ guidance_node:
     lockstep: false
     # the physics step of the lock-step grid (sim_node's dt_s) (s); allowed: float in [0.0001, 1] s
     lockstep_dt_s: 0.05
+    # log 'clock matched' (which the launcher waits for before it starts the clock) only once each of these subscriptions of this node has matched at least this many publishers, as 'topic=count' (relative names; the launcher sets one entry per input link from the node registry); allowed: a list
+    start_inputs: ['']

@@ -43,3 +43,5 @@ sail_controller_node:
     lockstep_dt_s: 0.05
     # lock-step: acknowledge each step once this node (the stage upstream) has; allowed: a string
     lockstep_after: guidance_node
+    # log 'clock matched' (which the launcher waits for before it starts the clock) only once each of these subscriptions of this node has matched at least this many publishers, as 'topic=count' (relative names; the launcher sets one entry per input link from the node registry); allowed: a list
+    start_inputs: ['']

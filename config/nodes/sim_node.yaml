@@ -17,6 +17,8 @@ sim_node:
     publish_period_s: 0.1
     # simulated time between /clock messages (the time resolution of every use_sim_time timer in the graph) (s); allowed: float in [0.001, 1] s
     clock_period_s: 0.1
+    # after t = 0, /clock goes out at k * clock_period_s + clock_phase_s (the launcher sets the pilot's input_delay_s, so that a pilot task due at a multiple of the period runs at the tick after its due time plus delay) (s); allowed: float in [0, 1] s
+    clock_phase_s: 0.0
     # start paused (toggle with the std_srvs/SetBool service /sim/pause); allowed: true or false
     paused: false
     # start (leave the initial pause) only once each of these topics of this node has at least this many matched subscriptions, as 'topic=count' (e.g. 'clock=4'; the launcher sets one entry per topic from the node registry); until then a start request is refused, saying what is missing; allowed: a list

@@ -121,7 +121,27 @@ def test_the_simulator_starts_once_every_expected_reader_has_matched(tmp_path: P
     # guidance, sail, heading and the recorder read /clock; four emulators and the recorder read the odometry
     assert readers == {"clock": 4, "sim/odom": 5, "sim/true_wind": 2, "sim/current": 2, "sim/accel": 2,
                        "sim/joint_states": 1, "sim/stopped": 1}
-    assert [s.params for s in out if s.name != "sim_node"] == [s.params for s in specs if s.name != "sim_node"]
+    # the pilot nodes wait for their inputs' writers among the node processes (not /clock: counted above)
+    inputs = {s.name: s.params.get("start_inputs") for s in out if s.name.endswith(("guidance_node",
+                                                                                  "controller_node"))}
+    assert inputs["heading_controller_node"] is not None
+    assert {"imu/data=1", "pilot/desired_heading=1"} <= set(inputs["heading_controller_node"])
+    assert {"gps/fix=1", "gps/vel=1", "wind/apparent=1", "imu/data=1"} <= set(inputs["guidance_node"])
+    assert not any(e.startswith("clock=") for entries in inputs.values() for e in entries)
+    unchanged = ("sim_node", *inputs)
+    assert [s.params for s in out if s.name not in unchanged] == [s.params for s in specs if s.name not in unchanged]
+
+
+def test_in_lockstep_a_controller_waits_for_every_acknowledgement_writer(tmp_path: Path) -> None:
+    """In lock-step the heading and sail controllers read /sim/step_ack from the four emulators and the three
+    pilot nodes (the launcher's monitor publishes later and is not counted)."""
+    from sail_bringup.graph.run import _expected_links
+    from sail_bringup.graph.specs import with_start_readers
+
+    out = with_start_readers(graph_specs_default(tmp_path), _expected_links(False, True, [], lockstep=True))
+    for name in ("heading_controller_node", "sail_controller_node"):
+        entries = next(s for s in out if s.name == name).params["start_inputs"]
+        assert "sim/step_ack=7" in entries and "sim/step=1" in entries, entries
 
 
 def graph_specs_default(tmp_path: Path) -> list[NodeSpec]:

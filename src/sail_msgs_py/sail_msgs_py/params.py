@@ -255,3 +255,32 @@ def specs_yaml(node_name: str, specs: Sequence[ParamSpec]) -> str:
         # an empty list cannot be typed by rcl's parser: show it commented out
         out.append(("    # " if isinstance(s.default, list) and not s.default else "    ") + line)
     return "\n".join(out) + "\n"
+
+
+TOPIC_COUNT_MAX = 1000
+"""Largest count of a ``'topic=count'`` entry (``start_readers``, ``start_inputs``)."""
+
+
+def topic_counts(param: str, entries: Sequence[str], known: Sequence[str]) -> dict[str, int]:
+    """Parse a list parameter of ``'topic=count'`` entries (relative names, as in ``known``) into
+    ``{topic: count}``; empty entries are skipped. A malformed entry, an unknown topic or a count outside
+    [0, :data:`TOPIC_COUNT_MAX`] raises :class:`ParameterError` naming the parameter, the entry and what is
+    allowed."""
+    out: dict[str, int] = {}
+    allowed = f"allowed: 'topic=count' with topic one of {', '.join(known)} and count in [0, {TOPIC_COUNT_MAX}]"
+    for raw in entries:
+        entry = str(raw).strip()
+        if not entry:
+            continue
+        topic, sep, count = entry.partition("=")
+        topic = topic.strip().lstrip("/")
+        if not sep or topic not in known:
+            raise ParameterError(f"parameter {param!r}: entry {entry!r} is not valid; {allowed}")
+        try:
+            n = int(count)
+        except ValueError:
+            n = -1
+        if not 0 <= n <= TOPIC_COUNT_MAX:
+            raise ParameterError(f"parameter {param!r}: entry {entry!r} has count {count.strip()!r}; {allowed}")
+        out[topic] = n
+    return out

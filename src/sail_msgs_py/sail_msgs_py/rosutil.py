@@ -28,19 +28,26 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from sail_msgs_py.errors import SailbotError
+from sail_msgs_py.params import ParamSpec, topic_counts
 
 EXIT_BAD_PARAMETER = 2
 READY_MESSAGE = "node ready"
 """Logged by :func:`spin_node` once the node is built; launchers wait for it."""
 READY_PATTERN = r"\bnode ready\b"
 CLOCK_MATCHED_MESSAGE = "clock matched"
-"""Logged by :func:`spin_node` on sim time, once the node's ``/clock`` subscription has matched a publisher."""
+"""Logged by :func:`spin_node` on sim time, once the node's ``/clock`` subscription has matched a publisher
+(and each of its ``start_inputs`` as many as it names: :func:`watch_clock`)."""
 CLOCK_MATCHED_PATTERN = r"\bclock matched\b"
 CLOCK_WATCH_PERIOD_S = 0.01
 """How often (steady wall time, s) a node on sim time looks whether its ``/clock`` reader has matched."""
 EXECUTOR_ENV = "SAILBOT_EXECUTOR"
 EXECUTORS = ("events", "single")
 """Allowed values of :data:`EXECUTOR_ENV`: rclpy's C++ EventsExecutor (default) or SingleThreadedExecutor."""
+START_INPUTS_SPEC = ParamSpec(
+    "start_inputs", [""], "log 'clock matched' (which the launcher waits for before it starts the clock) only once "
+    "each of these subscriptions of this node has matched at least this many publishers, as 'topic=count' "
+    "(relative names; the launcher sets one entry per input link from the node registry)", element="string")
+"""The start handshake's reader side for the pilot nodes (:func:`watch_clock`)."""
 SPIN_TIMEOUT_S = 0.1
 """Longest wait of one ``spin_once``, s: how soon a node notices a stop signal or a shut-down context."""
 
@@ -106,27 +113,48 @@ def ros_session(args: Sequence[str] | None = None, signals: bool = True) -> Iter
 
 def watch_clock(node: Any) -> None:
     """On sim time, log :data:`CLOCK_MATCHED_MESSAGE` once the node's ``/clock`` subscription (rclpy's time
-    source) has matched a publisher; a launcher waits for it before it starts the clock.
+    source) has matched a publisher, and each subscription its ``start_inputs`` parameter names (if it has
+    one: :data:`START_INPUTS_SPEC`) as many publishers as it says; a launcher waits for it before it starts
+    the clock.
 
-    The launcher's own view of the graph shows that both ends of ``/clock`` exist, not that this reader
-    has matched that writer: a node whose reader matched later would start with its first tasks overdue
-    (seen: a pilot's first run 4 s of simulated time late at 50x). The publisher's side (``sim_node``
-    ``start_readers``) counts its matched readers; this is the reader's side.
+    The launcher's own view of the graph shows that both ends of a link exist, not that this reader has
+    matched that writer: a node whose ``/clock`` reader matched later would start with its first tasks
+    overdue (seen: a pilot's first run 4 s of simulated time late at 50x), and in lock-step a controller
+    whose reader of guidance's messages or acknowledgements matched after step 0 waited for them for ever
+    (seen once in a loaded test run). The publisher's side (``sim_node`` ``start_readers``) counts its
+    matched readers; this is the reader's side. An entry naming a topic the node does not subscribe to
+    raises :class:`~sail_msgs_py.params.ParameterError`.
     """
     from rclpy.clock import Clock
     from rclpy.clock_type import ClockType
 
+    inputs = _start_inputs(node)  # checked on or off sim time
     subs = [s for s in node.subscriptions if s.topic_name == "/clock"]
     if not subs:
         return
     timer: Any = None
 
     def check() -> None:
-        if subs[0].get_publisher_count() > 0:
+        if subs[0].get_publisher_count() > 0 and all(
+                max(s.get_publisher_count() for s in group) >= n for group, n in inputs):
             timer.cancel()
             node.get_logger().info(CLOCK_MATCHED_MESSAGE)
 
     timer = node.create_timer(CLOCK_WATCH_PERIOD_S, check, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+
+def _start_inputs(node: Any) -> list[tuple[list[Any], int]]:
+    """The node's ``start_inputs`` as (its subscriptions on that topic, the publisher count to wait for)."""
+    if not node.has_parameter(START_INPUTS_SPEC.name):
+        return []
+    ns = node.get_namespace().rstrip("/") + "/"
+    by_topic: dict[str, list[Any]] = {}
+    for sub in node.subscriptions:
+        name = str(sub.topic_name)
+        by_topic.setdefault(name[len(ns):] if name.startswith(ns) else name.lstrip("/"), []).append(sub)
+    entries = list(node.get_parameter(START_INPUTS_SPEC.name).value or [])
+    wanted = topic_counts(START_INPUTS_SPEC.name, entries, tuple(sorted(by_topic)))
+    return [(by_topic[t], n) for t, n in wanted.items()]
 
 
 def freeze_heap() -> None:
@@ -162,11 +190,11 @@ def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> 
             try:
                 executor = make_executor()
                 node = factory()
+                watch_clock(node)
             except SailbotError as exc:
                 print(f"error: {exc}", file=sys.stderr, flush=True)
                 return EXIT_BAD_PARAMETER
             node.get_logger().info(READY_MESSAGE)
-            watch_clock(node)
             freeze_heap()
             try:
                 spin_forever(node, executor, lambda: stop.requested)

@@ -191,7 +191,10 @@ def with_start_readers(specs: list[NodeSpec],
                        links: Sequence[tuple[topics.Topic, Sequence[str], Sequence[str]]]) -> list[NodeSpec]:
     """``specs`` with sim_node's ``start_readers`` set: the simulation leaves its pause only once its
     ``/clock`` has matched a reader in every other node on sim time, and each ground-truth topic one in
-    every node that ``links`` (the launcher's expected links, from the node registry) names for it.
+    every node that ``links`` (the launcher's expected links, from the node registry) names for it; and the
+    pilot nodes' ``start_inputs``: each pilot node logs that its clock matched only once each of its input
+    links has matched its writers among these node processes (a sensor's reading, guidance's commands and,
+    in lock-step, the acknowledgements it waits for, all lost if sent before the link is up).
     (Lock-step's ``/sim/step`` is not one: a step without its acknowledgements is sent again.)
 
     The launcher's own view of the graph shows that both ends exist, not that they have matched each
@@ -201,8 +204,22 @@ def with_start_readers(specs: list[NodeSpec],
         if "sim_node" in pubs and topic is not topics.CLOCK and topic in NODES["sim_node"].outputs:
             counts[topic.relative] = len(set(subs))
     entries = [f"{t}={n}" for t, n in counts.items() if n > 0]
-    return [dataclasses.replace(s, params={**s.params, "start_readers": entries}) if s.name == "sim_node" else s
-            for s in specs]
+    started = {s.name for s in specs}
+    inputs: dict[str, list[str]] = {}
+    for topic, pubs, subs in links:
+        writers = len({p for p in pubs if p in started})  # node processes only: the launcher's own come later
+        for name in set(subs):
+            if name in PILOT_NODES and topic is not topics.CLOCK and writers:
+                inputs.setdefault(name, []).append(f"{topic.relative}={writers}")
+
+    def with_entries(s: NodeSpec) -> NodeSpec:
+        if s.name == "sim_node":
+            return dataclasses.replace(s, params={**s.params, "start_readers": entries})
+        if s.name in inputs:
+            return dataclasses.replace(s, params={**s.params, "start_inputs": inputs[s.name]})
+        return s
+
+    return [with_entries(s) for s in specs]
 
 
 def recorder_spec(bag_dir: Path, namespace: str = "") -> NodeSpec:

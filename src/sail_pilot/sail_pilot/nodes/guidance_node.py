@@ -28,7 +28,7 @@ from rclpy.node import Node
 from sail_msgs_py import msgconv, topics
 from sail_msgs_py.lockstep import LOCKSTEP_SPECS
 from sail_msgs_py.params import ParamSpec, declare_params
-from sail_msgs_py.rosutil import spin_node
+from sail_msgs_py.rosutil import START_INPUTS_SPEC, spin_node
 from sail_pilot.errors import PilotConfigError
 from sail_pilot.events import ManeuverStarted, PilotEvent, WaypointValidated
 from sail_pilot.guidance_stage import GuidanceStage
@@ -60,7 +60,7 @@ NODE_SPECS = [
               0.1, 1e5),
     ParamSpec("status_period_s", 1.0, "time between /pilot/status messages (node clock)", "s", 0.05, 600.0),
 ]
-SPECS = pilot_specs() + HOST_SPECS + NODE_SPECS + LOCKSTEP_SPECS
+SPECS = pilot_specs() + HOST_SPECS + NODE_SPECS + LOCKSTEP_SPECS + [START_INPUTS_SPEC]
 
 
 def marks_from_values(flat: list[float], radii: list[float]) -> list[Mark]:

@@ -19,7 +19,7 @@ from rclpy.node import Node
 from sail_msgs_py import topics
 from sail_msgs_py.lockstep import LOCKSTEP_SPECS
 from sail_msgs_py.params import declare_params
-from sail_msgs_py.rosutil import spin_node
+from sail_msgs_py.rosutil import START_INPUTS_SPEC, spin_node
 from sail_pilot.config import HeadingControllerConfig, TaskPeriods
 from sail_pilot.nodes.host import (
     HOST_SPECS,
@@ -38,7 +38,7 @@ from sail_pilot.validation import from_mapping
 TASKS = ("periods.compass_s", "periods.gps_s", "periods.rudder_s")
 SPECS = (specs_from_validated(HeadingControllerConfig, "heading.")
          + [s for s in specs_from_validated(TaskPeriods, "periods.") if s.name in TASKS]
-         + HOST_SPECS[:2] + LOCKSTEP_SPECS + [LOCKSTEP_AFTER_SPEC])
+         + HOST_SPECS[:2] + LOCKSTEP_SPECS + [LOCKSTEP_AFTER_SPEC, START_INPUTS_SPEC])
 
 
 class HeadingControllerNode(Node):

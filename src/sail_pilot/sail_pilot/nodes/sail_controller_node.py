@@ -22,7 +22,7 @@ from rclpy.node import Node
 from sail_msgs_py import msgconv, topics
 from sail_msgs_py.lockstep import LOCKSTEP_SPECS
 from sail_msgs_py.params import declare_params
-from sail_msgs_py.rosutil import spin_node
+from sail_msgs_py.rosutil import START_INPUTS_SPEC, spin_node
 from sail_pilot.config import SailControllerConfig, TaskPeriods
 from sail_pilot.nodes.host import HOST_SPECS, LOCKSTEP_AFTER_SPEC, LockstepHost, float_msg, load_polar, section
 from sail_pilot.nodes.pilot_params import specs_from_validated
@@ -32,7 +32,7 @@ from sail_pilot.validation import from_mapping
 
 SPECS = (specs_from_validated(SailControllerConfig, "sail.") + [s for s in HOST_SPECS if s.name == "polar"]
          + [s for s in specs_from_validated(TaskPeriods, "periods.") if s.name == "periods.rudder_s"]
-         + LOCKSTEP_SPECS + [LOCKSTEP_AFTER_SPEC])
+         + LOCKSTEP_SPECS + [LOCKSTEP_AFTER_SPEC, START_INPUTS_SPEC])
 
 
 class SailControllerNode(Node):

@@ -21,7 +21,7 @@ from typing import Any
 
 import yaml
 
-from sail_msgs_py.params import ParameterError, ParamSpec, spec_param
+from sail_msgs_py.params import TOPIC_COUNT_MAX, ParamSpec, spec_param, topic_counts
 from sail_sim.env_config import CurrentConfig, GustsConfig, WavesConfig, WindConfig, field_spec
 from sail_sim.errors import EnvironmentConfigError
 
@@ -163,30 +163,10 @@ def field_site(values: Mapping[str, Any]) -> Any:
                            float(values["field_duration_s"]), track)
 
 
-START_READERS_MAX = 1000
+START_READERS_MAX = TOPIC_COUNT_MAX
 """Largest count of a ``start_readers`` entry."""
 
 
 def start_readers(entries: list[str], known: tuple[str, ...]) -> dict[str, int]:
-    """Parse the ``start_readers`` parameter: ``'topic=count'`` entries (relative names, as in ``known``)
-    into ``{topic: count}``; empty entries are skipped. A malformed entry, an unknown topic or a count
-    outside [0, :data:`START_READERS_MAX`] raises :class:`~sail_msgs_py.params.ParameterError` naming it and
-    what is allowed."""
-    out: dict[str, int] = {}
-    for raw in entries:
-        entry = str(raw).strip()
-        if not entry:
-            continue
-        topic, sep, count = entry.partition("=")
-        topic = topic.strip().lstrip("/")
-        allowed = f"allowed: 'topic=count' with topic one of {', '.join(known)} and count in [0, {START_READERS_MAX}]"
-        if not sep or topic not in known:
-            raise ParameterError(f"parameter 'start_readers': entry {entry!r} is not valid; {allowed}")
-        try:
-            n = int(count)
-        except ValueError:
-            n = -1
-        if not 0 <= n <= START_READERS_MAX:
-            raise ParameterError(f"parameter 'start_readers': entry {entry!r} has count {count.strip()!r}; {allowed}")
-        out[topic] = n
-    return out
+    """Parse the ``start_readers`` parameter (:func:`sail_msgs_py.params.topic_counts`)."""
+    return topic_counts("start_readers", entries, known)
