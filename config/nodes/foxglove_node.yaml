@@ -13,10 +13,8 @@ foxglove_node:
     exclude_regex: ^/clock$
     # wall time between two looks at the graph for new topics and services (s); allowed: float in [0.05, 60] s
     discovery_period_s: 0.5
-    # wall time between two broadcasts of the node's (simulated) time (s); allowed: float in [0.005, 10] s
-    time_period_s: 0.05
-    # wall time between two takes of what arrived on the forwarded topics (the added latency) (s); allowed: float in [0.001, 1] s
-    forward_period_s: 0.01
+    # wall time between two takes of what arrived on the forwarded topics, each followed by a broadcast of the time (the added latency; each take is a wake-up of this process, about 0.3 ms of CPU on this kind of machine) (s); allowed: float in [0.001, 1] s
+    forward_period_s: 0.04
     # depth of each forwarding subscription: the messages of one topic kept between two takes (older ones are dropped); allowed: int in [1, 100000]
     queue_depth: 100
     # also publish the scene on /viz/scene; allowed: true or false

@@ -7,14 +7,14 @@
   first client subscribes to it and closed when the last one leaves, and its
   CDR bytes go to the clients untouched. The subscriptions sit in a
   :class:`~sail_bringup.bag.inbox.RawInbox` (a private node no executor
-  wakes up for) and are emptied every ``forward_period_s`` of wall time: the
-  cost is one Python call per message, not one executor round, and the graph
-  is not woken up more often by a client that subscribes to everything.
+  wakes up for) and are emptied every ``forward_period_s`` of wall time (40 ms:
+  25 updates a second, as smooth as a viewer needs): the cost is one Python
+  call per message, not one executor round and wake-up, whatever the rates.
 - Time: with ``sim_time`` (the default) the node reads ``/clock`` itself, in
   its inbox (not through rclpy's time source, which would wake the executor
-  at every tick), and the latest clock is broadcast every ``time_period_s`` of
-  wall time, so Foxglove's clock follows the simulation at any real-time
-  factor; messages are logged with it. Without ``sim_time``: the wall clock.
+  at every tick), and the latest clock is broadcast after each take, so
+  Foxglove's clock follows the simulation at any real-time factor; messages
+  are logged with it. Without ``sim_time``: the wall clock.
   The node itself runs without ``use_sim_time`` (its timers are on wall time).
 - From clients: a ``nav_msgs/Path`` on ``/mission/waypoints`` is published
   (latched) for the pilot; every ROS service of the graph (``/sim/pause``...)
@@ -62,10 +62,9 @@ LIVE_SPECS = [
               "server time instead)"),
     ParamSpec("discovery_period_s", 0.5, "wall time between two looks at the graph for new topics and services",
               "s", 0.05, 60.0),
-    ParamSpec("time_period_s", 0.05, "wall time between two broadcasts of the node's (simulated) time", "s",
-              0.005, 10.0),
-    ParamSpec("forward_period_s", 0.01, "wall time between two takes of what arrived on the forwarded topics "
-              "(the added latency)", "s", 0.001, 1.0),
+    ParamSpec("forward_period_s", 0.04, "wall time between two takes of what arrived on the forwarded topics, "
+              "each followed by a broadcast of the time (the added latency; each take is a wake-up of this "
+              "process, about 0.3 ms of CPU on this kind of machine)", "s", 0.001, 1.0),
     ParamSpec("queue_depth", 100, "depth of each forwarding subscription: the messages of one topic kept between "
               "two takes (older ones are dropped)", "", 1, 100000),
     ParamSpec("scene", True, "also publish the scene on /viz/scene"),
@@ -101,9 +100,8 @@ class FoxgloveNode(Node):
         self.inbox = RawInbox(NODE_NAME + "_inbox", self.context)
         self.discovery = TopicDiscovery(self, lambda t: not exclude.search(t), self._advertise, "forwarded")
         wall = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(float(v["forward_period_s"]), self.inbox.poll, clock=wall)
+        self.create_timer(float(v["forward_period_s"]), self._forward, clock=wall)
         self.create_timer(float(v["discovery_period_s"]), self._discover, clock=wall)
-        self.create_timer(float(v["time_period_s"]), self._broadcast_time, clock=wall)
         self.scene = SceneAdapter(self, v, subscribe=False) if v["scene"] else None
         self._scene_topics = {t.name for t in SCENE_TOPICS} if self.scene is not None else set()
         """Topics this node subscribes to whatever the clients do: the scene's ground truth."""
@@ -190,6 +188,10 @@ class FoxgloveNode(Node):
     def now_ns(self) -> int:
         """The latest /clock with ``sim_time``, else the node's (wall) clock, ns."""
         return self._clock_ns if self._sim_time else self._clock.now().nanoseconds
+
+    def _forward(self) -> None:
+        self.inbox.poll()
+        self._broadcast_time()
 
     def _broadcast_time(self) -> None:
         now = self.now_ns()
