@@ -108,18 +108,20 @@ DRAIN_MAX = 1000
 """Most messages taken from one subscription per callback before the executor runs again."""
 
 
-def drain(sub: Any, handle: Callable[[bytes], None], limit: int = DRAIN_MAX) -> None:
-    """Take what else is queued on the raw subscription ``sub`` directly, without a trip through the executor.
+def drain(sub: Any, handle: Callable[[bytes], None], limit: int = DRAIN_MAX) -> int:
+    """Take what else is queued on the raw subscription ``sub`` directly, without a trip through the executor;
+    returns how many messages were taken (at most ``limit``).
 
     One executor round trip costs far more than handling a message; taking a burst in one go is what
     lets the recorder and the live view keep up at many thousand messages per second.
     """
-    for _ in range(limit):
+    for n in range(limit):
         try:
             with sub.handle:
                 taken = sub.handle.take_message(sub.msg_type, True)
         except Exception:  # the subscription is being destroyed: the executor takes over
-            return
+            return n
         if taken is None:
-            return
+            return n
         handle(taken[0])
+    return limit

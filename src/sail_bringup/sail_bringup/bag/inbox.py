@@ -26,6 +26,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from sail_bringup.bag.discovery import drain
+
 Handler = Callable[[bytes], None]
 
 
@@ -73,15 +75,9 @@ class RawInbox:
         """Take what is queued on every subscription (at most ``limit`` per topic); returns how many."""
         n = 0
         for entry in list(self._entries.values()):
-            sub, handle = entry.sub, entry.handle
-            for _ in range(limit):
-                with sub.handle:
-                    taken = sub.handle.take_message(sub.msg_type, True)
-                if taken is None:
-                    break
-                entry.taken += 1
-                n += 1
-                handle(taken[0])
+            k = drain(entry.sub, entry.handle, limit)
+            entry.taken += k
+            n += k
         return n
 
     def destroy(self) -> None:
