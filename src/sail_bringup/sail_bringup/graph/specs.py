@@ -109,9 +109,9 @@ def clock_phase_s(world: World, rtf: float) -> float:
     tick t + ``input_delay_s``, exactly its due time plus the delay, rather than at the next multiple.
 
     At 50x on the default mission the clock period is 0.25 s and the delay 0.1 s: on the plain grid a compass
-    task due at 16.0 runs at 16.25 (0.15 s late), and a pilot node that misses one tick (5 ms of wall time)
-    runs it 0.40 s late, two ticks 0.65 s, a missed 0.5 s period. On the shifted grid it runs at 16.1 (on
-    time) and only a third missed tick is a missed period."""
+    task due at 16.0 runs at the tick 16.25, 0.15 s after its earliest instant (the pilot acts on readings
+    that much older); on the shifted grid it runs at the tick 16.1, on time. (A pilot node that misses two
+    ticks, about 10 ms of wall time, still misses a 0.5 s period on either grid.)"""
     delay = next(float(p.default) for p in NODES["guidance_node"].specs() if p.name == "input_delay_s")
     period, dt = clock_period_s(world, rtf), float(world.sim.dt_s)
     return round(math.fmod(delay, period) / dt) * dt

@@ -104,7 +104,7 @@ class FoxgloveNode(Node):
         self.create_timer(float(v["discovery_period_s"]), self._discover, clock=wall)
         self.scene = SceneAdapter(self, v, subscribe=False) if v["scene"] else None
         self._scene_topics = {t.name for t in SCENE_TOPICS} if self.scene is not None else set()
-        """Topics this node subscribes to whatever the clients do: the scene's ground truth."""
+        """Topics this node subscribes to whatever the clients do: what the scene reads."""
         self._t0 = time.monotonic()
         self._last_time_ns = -1
         self._clock_ns = 0
@@ -184,6 +184,9 @@ class FoxgloveNode(Node):
             self._clock_ns = header_stamp_ns(data)
         except CdrError as exc:
             self.get_logger().warning(f"/clock message not decoded: {exc}", throttle_duration_sec=5.0)
+            return
+        if self.server.subscribers(topics.CLOCK.name):  # forwarded too if exclude_regex lets it through
+            self.server.forward(topics.CLOCK.name, data, self._clock_ns)
 
     def now_ns(self) -> int:
         """The latest /clock with ``sim_time``, else the node's (wall) clock, ns."""
