@@ -58,7 +58,8 @@ def trampoline_argv(parent_pid: int, module: str | None, argv: Sequence[str], ni
 
 
 def lower_priority(nice: int) -> None:
-    """Give this process (all the threads it will start) the CPU priority of ``nice`` (0-19, no privilege).
+    """Lower the CPU priority of this process and of every thread it will start: its nice value rises by
+    ``nice`` (up to 19) and its autogroup's is set to ``nice`` (0-19; neither needs privilege).
 
     Linux keeps a nice value per thread (threads inherit their creator's), and with autogroup scheduling
     (``/proc/sys/kernel/sched_autogroup_enabled``) it shares the CPU between *sessions* first: every

@@ -160,3 +160,19 @@ def test_a_start_waits_for_the_matched_readers_it_was_told_of(node_procs: Proces
     timed = node_procs.start_python("sim_timed", "sail_sim.nodes.sim_node", [
         "--ros-args", "-p", "paused:=true", "-p", "use_sim_time:=true"])
     timed.wait_for_log(CLOCK_MATCHED_PATTERN, 60)
+
+
+def test_the_clock_grid_with_a_phase() -> None:
+    """/clock after t = 0 at k * period + phase; a time summed from 0.05 s steps still finds its tick."""
+    from sail_sim.nodes.sim_node import next_clock_s
+
+    t = 0.0
+    ticks = []
+    nxt = next_clock_s(t, 0.25, 0.1)
+    for _ in range(40):  # 2 s of 0.05 s steps, as sim_node's loop compares them
+        t += 0.05
+        if t + 1e-9 >= nxt:
+            ticks.append(round(t, 9))
+            nxt = next_clock_s(t, 0.25, 0.1)
+    assert ticks == [0.1, 0.35, 0.6, 0.85, 1.1, 1.35, 1.6, 1.85]
+    assert next_clock_s(0.25, 0.25, 0.0) == 0.5 and next_clock_s(0.0, 0.1, 0.0) == 0.1

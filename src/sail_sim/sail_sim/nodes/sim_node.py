@@ -55,8 +55,8 @@ LOCKSTEP_RESEND_S = 2.0
 
 
 def next_clock_s(t_s: float, period_s: float, phase_s: float) -> float:
-    """The first instant ``k * period_s + phase_s`` (k integer) after ``t_s`` (s), with a nanosecond of
-    slack for the sum of steps (with ``phase_s`` 0 and ``t_s`` on the grid: ``t_s + period_s``)."""
+    """The first instant ``k * period_s + phase_s`` (k integer) after ``t_s`` (s), with a billionth of a period
+    of slack for a ``t_s`` summed from steps (with ``phase_s`` 0 and ``t_s`` on the grid: ``t_s + period_s``)."""
     k = math.floor((t_s - phase_s) / period_s + 1e-9) + 1
     return k * period_s + phase_s
 
