@@ -38,7 +38,9 @@ typecheck: setup
 	$(VENV)/bin/mypy
 
 test: setup lint typecheck
-	$(VENV)/bin/pytest -n $(JOBS) $(PYTEST_ARGS)
+	$(VENV)/bin/pytest -n $(JOBS) -m 'not solo' $(PYTEST_ARGS)
+	@# then, alone on the machine, the tests that assert the graph keeps its pace (exit 5: none selected)
+	$(VENV)/bin/pytest -m solo $(PYTEST_ARGS) || test $$? -eq 5
 
 run: setup
 	$(VENV)/bin/sailbot run config/missions/default.yaml --engine graph --out bags/default-$$(date +%Y%m%d-%H%M%S) --rtf 10

@@ -38,6 +38,7 @@ from typing import Any
 import psutil
 
 from sail_bringup.engine.registry import RunOptions
+from sail_bringup.graph.overruns import node_overruns
 from sail_bringup.graph.run import GraphOptions, run_graph
 from sail_bringup.mission import load_mission
 
@@ -214,20 +215,6 @@ class MemorySampler(threading.Thread):
             time.sleep(0.2)
 
 
-def overruns(run_dir: Path) -> dict[str, int]:
-    """Overruns each node reported in its log when it stopped (simulator and pilot nodes)."""
-    out: dict[str, int] = {}
-    for log in (run_dir / "logs").glob("*.log"):
-        text = log.read_text(errors="replace")
-        m = re.search(r"sim_node: \d+ steps, .*?, (\d+) overruns", text)
-        if m:
-            out[log.stem] = int(m.group(1))
-        m = re.search(r"task statistics: (\d+) overruns in all", text)
-        if m:
-            out[log.stem] = int(m.group(1))
-    return out
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--rtf", default="10,20,30,50,75,100", help="real-time factors to try, ascending")
@@ -266,7 +253,7 @@ def main() -> int:
         wall = time.monotonic() - t0
         sampler.stop_flag.set()
         sampler.join()
-        ov = overruns(trial.run_dir)
+        ov = node_overruns(trial.run_dir / "logs")
         sim_ov = ov.get("sim_node", -1)
         pilot_ov = sum(v for k, v in ov.items() if k != "sim_node")
         ok = sim_ov == 0 and pilot_ov == 0

@@ -47,6 +47,7 @@ def test_the_free_running_graph_sails_the_course_and_shuts_down_cleanly(tmp_path
     details = got.summary["engine_details"]
     assert all(code == 0 for code in details["node_exit_codes"].values()), details["node_exit_codes"]
     assert details["stopped_by"] == "mission end"
+    assert set(details["overruns"]) == {"sim_node", "guidance_node", "heading_controller_node"}  # their reports
     # the summary has the in-process engine's key set (one builder)
     ref = run_inprocess(mission, tmp_path / "inprocess", RunOptions(progress=False, plots=False))
     assert set(got.summary) == set(ref.summary)

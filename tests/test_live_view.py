@@ -8,12 +8,14 @@ reference: the fixes equal the bag's (stamps, lat/lon) and the hull marker's
 pose equals /sim/odom at the marker's stamp. The client also publishes a new
 mission (the pilot takes it), calls /sim/pause, reads and sets a parameter,
 and sends malformed messages (the server answers with a status and goes on).
-A second client connects, subscribes to everything and never reads.
+A second client connects, subscribes to everything and never reads; the run
+misses no pilot period at --rtf 20 (``summary.json``: ``engine_details.overruns``).
 """
 
 from __future__ import annotations
 
 import asyncio
+import json
 import struct
 import sys
 from pathlib import Path
@@ -116,6 +118,7 @@ async def session(url: str) -> dict[str, Any]:
     return {"client": c}
 
 
+@pytest.mark.solo  # asserts no missed pilot period: run alone, not beside another test's graph
 def test_live_view_end_to_end(node_procs: ProcessGroup, tmp_path: Path) -> None:
     port = free_port()
     out = tmp_path / "run"
@@ -127,6 +130,10 @@ def test_live_view_end_to_end(node_procs: ProcessGroup, tmp_path: Path) -> None:
     assert run.wait(300) == 0, run.tail(30)
     log = (out / "logs" / "foxglove_node.log").read_text()
     assert "slow-client outbox-full reports" in log and "refused" in log
+    # the client that never reads cost the graph no pilot period (nor the simulator its pace) at --rtf 20
+    overruns = json.loads((out / "summary.json").read_text())["engine_details"]["overruns"]
+    assert set(overruns) == {"sim_node", "guidance_node", "heading_controller_node"}, overruns
+    assert all(n == 0 for n in overruns.values()), overruns
 
     with AnyReader([out / "bag"], default_typestore=TYPESTORE) as bag:
         fixes: dict[int, tuple[float, float]] = {}

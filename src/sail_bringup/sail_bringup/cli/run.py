@@ -132,6 +132,12 @@ def run(args: argparse.Namespace) -> int:
     )
     if s.get("stop_reason"):
         print(f"  stopped early: {s['stop_reason']}", file=sys.stdout)
+    from sail_bringup.graph.overruns import overrun_warning
+
+    warning = overrun_warning(s.get("engine_details", {}).get("overruns", {}),
+                              s.get("engine_details", {}).get("real_time_factor"))
+    if warning:
+        print(f"  {warning}", file=sys.stdout)
     for name, path in result.files.items():
         if name in ("bag", "params", "summary") or path.suffix == ".png":
             print(f"  {name}: {path}")

@@ -31,6 +31,7 @@ from sail_bringup.engine.world import build_world
 from sail_bringup.errors import BringupError, UsageError
 from sail_bringup.graph.hil import MCU, HilSetup, hil_links, hil_specs
 from sail_bringup.graph.monitor import GraphMonitor, LockstepRows
+from sail_bringup.graph.overruns import node_overruns
 from sail_bringup.graph.registry import expected_links, stop_order
 from sail_bringup.graph.specs import (
     MONITOR_NODE,
@@ -220,6 +221,7 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
         events.close()
     wall = time.monotonic() - t_wall0
     summary = _summary(world, monitor, sim_end_s, graph, codes, bag_dir, died, interrupted)
+    summary["engine_details"]["overruns"] = node_overruns(launch.run_dir / "logs")  # written as the nodes stopped
     write_summary(out / "summary.json", summary)
     files = {"summary": out / "summary.json", "mission": out / "mission.yaml", "params": launch.params_dir(),
              "events": out / "events.csv"}

@@ -340,9 +340,15 @@ class SimNode(Node):
         self._next_pub_s = o.t_s + float(self.values["publish_period_s"])
 
     def close(self) -> None:
-        print(f"sim_node: {self.steps} steps, t = {self.sim.t_s:.2f} s, {self.overruns} overruns "
-              f"at real-time factor {self.rtf:g}; longest pause between pacing ticks "
-              f"{1e3 * self.max_tick_gap_s:.1f} ms", flush=True)
+        print(stop_report(self.steps, self.sim.t_s, self.overruns, self.rtf, self.max_tick_gap_s), flush=True)
+
+
+def stop_report(steps: int, t_s: float, overruns: int, rtf: float, max_tick_gap_s: float) -> str:
+    """The line sim_node prints as it stops: physics steps, simulated time (s), pacing overruns, the
+    real-time factor and the longest pause between two pacing ticks (wall s); launchers read the overruns
+    from it (:mod:`sail_bringup.graph.overruns`)."""
+    return (f"sim_node: {steps} steps, t = {t_s:.2f} s, {overruns} overruns at real-time factor {rtf:g}; "
+            f"longest pause between pacing ticks {1e3 * max_tick_gap_s:.1f} ms")
 
 
 def main(args: list[str] | None = None) -> None:
