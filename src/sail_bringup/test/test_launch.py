@@ -90,10 +90,11 @@ def test_free_running_truth_period_fits_every_readers_grid(overrides: tuple[str,
 
 
 @pytest.mark.parametrize("overrides, rtf, period_s", [
-    ((), 50.0, 0.25),  # compass 0.5 s, rudder and GPS 1 s, wind and log 5 s, course 60 s
+    ((), 50.0, 0.5),  # compass 0.5 s, rudder and GPS 1 s, wind and log 5 s, course 60 s
+    ((), 30.0, 0.25),  # at most 100 ticks a wall second: 0.3 s, and 0.25 s is the longest that fits
     ((), 20.0, 0.1),
     (("pilot.periods.compass_s=0.3",), 50.0, 0.1),  # 0.15 fits 0.3 but not the 1 s rudder task
-    (("pilot.periods.compass_s=1.0",), 200.0, 0.25),  # never longer than CLOCK_PERIOD_MAX_S
+    (("pilot.periods.compass_s=1.0",), 200.0, 0.5),  # never longer than CLOCK_PERIOD_MAX_S
 ])
 def test_free_running_clock_period_fits_the_pilot_task_grid(overrides: tuple[str, ...], rtf: float,
                                                             period_s: float) -> None:
@@ -159,3 +160,15 @@ def test_lockstep_links_add_no_start_reader_the_simulator_does_not_know(tmp_path
     out = with_start_readers(graph_specs_default(tmp_path), _expected_links(False, True, [], lockstep=True))
     entries = next(s for s in out if s.name == "sim_node").params["start_readers"]
     assert entries == ["clock=3", "sim/odom=4", "sim/true_wind=1", "sim/current=1", "sim/accel=1"]
+
+
+@pytest.mark.parametrize("rtf, phase_s", [(50.0, 0.1), (30.0, 0.1), (10.0, 0.0)])
+def test_the_free_running_clock_grid_sits_one_input_delay_past_the_task_grid(rtf: float, phase_s: float) -> None:
+    """Ticks at k * period + input delay (0.1 s): a task due on the grid runs at its due time plus the delay;
+    at 10x the period is the delay itself, so the grid is the plain one."""
+    from sail_bringup.engine.world import build_world
+    from sail_bringup.graph.specs import clock_phase_s
+    from sail_bringup.mission import load_mission
+
+    world = build_world(load_mission("default"))
+    assert clock_phase_s(world, rtf) == pytest.approx(phase_s, abs=1e-12)

@@ -51,10 +51,11 @@ TRUTH_PERIOD_S = 0.1
 """sim_node's ground-truth and /clock period at low real-time factors (its parameters' defaults), simulated s."""
 TRUTH_PER_WALL_S = 100.0
 """Free-running: at most this many truth messages per wall second once the readers' grids allow it."""
-CLOCK_PER_WALL_S = 200.0
+CLOCK_PER_WALL_S = 100.0
 """Free-running: at most this many /clock messages per wall second once the pilot's task grid allows it."""
-CLOCK_PERIOD_MAX_S = 0.25
-"""The longest /clock period, simulated s: a pilot task runs up to one clock period after it is due."""
+CLOCK_PERIOD_MAX_S = 0.5
+"""The longest /clock period, simulated s: the time resolution of the nodes on sim time (a task off the
+clock's grid, e.g. one triggered by an event, runs up to one clock period after it is due)."""
 
 
 def _common_period_s(grids: list[float], dt_s: float, cap_s: float) -> float:
@@ -94,9 +95,13 @@ def clock_period_s(world: World, rtf: float) -> float:
     Each tick wakes every node on simulated time twice (the clock, then its task timer): at 50x, 10 Hz of
     clock is 500 wake-ups a second in each. The period is the longest one on the physics step that divides
     every pilot task period, up to ``max(TRUTH_PERIOD_S, min(CLOCK_PERIOD_MAX_S, rtf / CLOCK_PER_WALL_S))``
-    (0.1 s up to 20x, 0.25 s from 50x on the default mission's 0.5 s compass task). A task then runs one
-    clock period after it is due (0.25 s instead of 0.1 s: the price of the speed). Lock-step has no such
-    trade: there the pilot runs at its exact instants.
+    (0.1 s up to 20x, 0.25 s at 30x, 0.5 s from 50x on the default mission's 0.5 s compass task: 100 ticks
+    a wall second). On the grid shifted by the input delay (:func:`clock_phase_s`) a task due on the grid
+    still runs on time; one off the grid (triggered by an event) runs up to one period late, the price of
+    the speed. A longer period costs no tolerance: a node stalled for a compass period of wall time misses
+    that period whatever the clock period (it finds the next period's tick as its newest clock), and one
+    stalled for less finds the tick it was waiting for. Lock-step has no such trade: there the pilot runs at
+    its exact instants.
     """
     grids = list(world.pilot.config.periods.as_dict().values())
     cap = max(TRUTH_PERIOD_S, min(CLOCK_PERIOD_MAX_S, rtf / CLOCK_PER_WALL_S))
@@ -108,10 +113,10 @@ def clock_phase_s(world: World, rtf: float) -> float:
     clock period (on the physics step), so that a pilot task due at t (a multiple of the period) runs at the
     tick t + ``input_delay_s``, exactly its due time plus the delay, rather than at the next multiple.
 
-    At 50x on the default mission the clock period is 0.25 s and the delay 0.1 s: on the plain grid a compass
-    task due at 16.0 runs at the tick 16.25, 0.15 s after its earliest instant (the pilot acts on readings
-    that much older); on the shifted grid it runs at the tick 16.1, on time. (A pilot node that misses two
-    ticks, about 10 ms of wall time, still misses a 0.5 s period on either grid.)"""
+    At 50x on the default mission the clock period is 0.5 s and the delay 0.1 s: on the plain grid a compass
+    task due at 16.0 runs at the tick 16.5, 0.4 s after its earliest instant (the pilot acts on readings
+    that much older); on the shifted grid it runs at the tick 16.1, on time. (A pilot node stalled for
+    10 ms of wall time, a 0.5 s period, still misses it on either grid.)"""
     delay = next(float(p.default) for p in NODES["guidance_node"].specs() if p.name == "input_delay_s")
     period, dt = clock_period_s(world, rtf), float(world.sim.dt_s)
     return round(math.fmod(delay, period) / dt) * dt
