@@ -38,3 +38,19 @@ def test_a_poll_takes_what_is_queued_and_the_depth_bounds_it() -> None:
         assert TOPIC not in inbox and inbox.poll() == 0
         inbox.destroy()
         probe.close()
+
+
+def test_the_inbox_keeps_its_name_under_the_launchers_node_remap() -> None:
+    """Launchers start a node with a global ``-r __node:=<name>``, which renames every node of the process:
+    without its own remap the inbox would be a second node with its host's name."""
+    from rclpy.node import Node
+
+    from sail_bringup.bag.inbox import INBOX_SUFFIX
+
+    with ros_session(["--ros-args", "-r", "__node:=inbox_host"]):
+        host = Node("anything")
+        inbox = RawInbox("inbox_host" + INBOX_SUFFIX, host.context)
+        assert host.get_name() == "inbox_host"
+        assert inbox.node.get_name() == "inbox_host_inbox"
+        inbox.destroy()
+        host.destroy_node()

@@ -29,6 +29,8 @@ from typing import Any
 from sail_bringup.bag.discovery import drain
 
 Handler = Callable[[bytes], None]
+INBOX_SUFFIX = "_inbox"
+"""An inbox node is named after its host plus this (``foxglove_node_inbox``); it has no parameters."""
 
 
 @dataclass
@@ -44,7 +46,9 @@ class RawInbox:
     def __init__(self, name: str, context: Any = None) -> None:
         from rclpy.node import Node
 
-        self.node = Node(name, context=context, start_parameter_services=False, enable_rosout=False)
+        # a node-local __node remap: the launcher's global one (-r __node:=<host>) would rename it to its host
+        self.node = Node(name, context=context, cli_args=["--ros-args", "-r", f"__node:={name}"],
+                         start_parameter_services=False, enable_rosout=False)
         self._entries: dict[str, _Entry] = {}
 
     def open(self, topic: str, msg_type: type, qos: Any, handle: Handler) -> None:

@@ -17,6 +17,7 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
+from sail_bringup.bag.inbox import INBOX_SUFFIX
 from sail_bringup.errors import BringupError
 
 CALL_TIMEOUT_S = 5.0
@@ -158,7 +159,8 @@ class ParameterCaller:
             out = []
             for name, ns in self.calls.node.get_node_names_and_namespaces():
                 full = (ns.rstrip("/") + "/" + name) if ns != "/" else "/" + name
-                if full not in self.skip_nodes and not name.startswith("_"):
+                # an inbox node (sail_bringup.bag.inbox) has no parameters: its host has them
+                if full not in self.skip_nodes and not name.startswith("_") and not name.endswith(INBOX_SUFFIX):
                     out.append(full)
             return sorted(out)
 

@@ -41,7 +41,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from sail_bringup.bag.discovery import TopicDiscovery, msg_class
-from sail_bringup.bag.inbox import RawInbox
+from sail_bringup.bag.inbox import INBOX_SUFFIX, RawInbox
 from sail_bringup.bag.qos import recording_choice
 from sail_bringup.live.calls import IGNORED_SERVICE_PREFIXES, NodeCalls, ParameterCaller, ServiceCaller
 from sail_bringup.live.server import DEFAULT_HOST, DEFAULT_PORT, WRITABLE, ClientGate, LiveServer
@@ -97,7 +97,7 @@ class FoxgloveNode(Node):
                       for t, m in WRITABLE.items()}
         self._clock = self.get_clock()
         self.server = LiveServer(self._gate(), str(v["host"]), int(v["port"]), int(v["message_backlog"]))
-        self.inbox = RawInbox(NODE_NAME + "_inbox", self.context)
+        self.inbox = RawInbox(NODE_NAME + INBOX_SUFFIX, self.context)
         self.discovery = TopicDiscovery(self, lambda t: not exclude.search(t), self._advertise, "forwarded")
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(float(v["forward_period_s"]), self._forward, clock=wall)
