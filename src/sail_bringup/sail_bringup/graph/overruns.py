@@ -9,7 +9,7 @@ the backlog (:mod:`sail_sim.pacing`). Each node prints its count as it stops, in
 - the pilot nodes with tasks: ``<node>: task statistics: N overruns in all; ...``
   (:func:`sail_pilot.nodes.host.task_report`);
 - the simulator: ``sim_node: S steps, t = T s, N overruns at real-time factor X; ...``
-  (:meth:`sail_sim.nodes.sim_node.SimNode.close`).
+  (:func:`sail_sim.nodes.sim_node.stop_report`).
 
 ``sailbot run`` puts the counts in ``summary.json`` (``engine_details.overruns``) and warns when one is not
 zero; ``bench/graph.py`` passes a real-time factor only when all are zero.
