@@ -121,6 +121,20 @@ def _exited(pid: int) -> bool:
         return True
 
 
+def _where(pid: int, run_dir: Path) -> str:
+    """Which node ``pid`` is, what each of its threads waits in (kernel wchan), and its log's last lines."""
+    try:
+        argv = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+        threads = sorted(Path(f"/proc/{pid}/task").iterdir())
+        waits = [f"{(t / 'comm').read_text().strip()}:{(t / 'wchan').read_text().strip() or '-'}" for t in threads]
+    except OSError as exc:
+        return f"{pid}: gone while looked at ({exc})"
+    node = next((a.decode() for a in argv if a.startswith(b"__node:=")), " ".join(a.decode() for a in argv[:6]))
+    log = run_dir / "logs" / (node.removeprefix("__node:=") + ".log")
+    tail = log.read_text(errors="replace").splitlines()[-5:] if log.is_file() else []
+    return f"{pid} {node}: threads {', '.join(waits)}; log tail: {tail}"
+
+
 def test_a_sigkilled_launcher_leaves_no_node_behind(tmp_path: Path) -> None:
     """SIGKILL gives the launcher no chance to clean up: every node must still stop, within 5 s."""
     out = tmp_path / "run"
@@ -135,7 +149,8 @@ def test_a_sigkilled_launcher_leaves_no_node_behind(tmp_path: Path) -> None:
         while time.monotonic() < deadline and not all(_exited(p) for p in pids):
             time.sleep(0.05)
         survivors = [p for p in pids if not _exited(p)]
-        assert not survivors, f"nodes {survivors} outlived the SIGKILLed launcher by more than 5 s"
+        assert not survivors, ("nodes outlived the SIGKILLed launcher by more than 5 s:\n"
+                               + "\n".join(_where(p, out) for p in survivors))
     finally:
         for pid in node_pids(out):  # never leave a node running, even when the test fails
             with contextlib.suppress(ProcessLookupError):

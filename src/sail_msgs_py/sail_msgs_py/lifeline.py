@@ -32,6 +32,7 @@ import os
 import runpy
 import signal
 import sys
+import time
 from collections.abc import Sequence
 
 PR_SET_PDEATHSIG = 1
@@ -69,11 +70,44 @@ def lower_priority(nice: int) -> None:
     if nice <= 0:
         return
     os.nice(nice)
+    _set_autogroup_nice(nice)
+
+
+def restore_priority() -> None:
+    """Give this process's session its default CPU share again (autogroup nice 0), if it had been lowered.
+
+    Called as a node stops: an observer at nice 10 (the bag recorder) must still finish its bag and exit
+    promptly on a busy machine, where a session at nice 10 gets a tenth of another's share. Raising an
+    autogroup's nice back to 0 needs no privilege (only a negative one does); the thread nice stays (it only
+    ranks the process's own threads against each other within its session).
+    """
     try:
-        with open("/proc/self/autogroup", "w") as f:
-            f.write(str(nice))
-    except OSError:  # no autogroup in this kernel: the thread nice alone ranks it
-        pass
+        with open(AUTOGROUP) as f:
+            words = f.read().split()  # "/autogroup-123 nice 10"
+    except OSError:
+        return
+    if words[-2:-1] == ["nice"] and words[-1].lstrip("-").isdigit() and int(words[-1]) > 0:
+        _set_autogroup_nice(0)
+
+
+AUTOGROUP = "/proc/self/autogroup"
+AUTOGROUP_TRIES = 10
+"""Linux lets an unprivileged process change an autogroup's nice once per 100 ms system-wide (EAGAIN
+otherwise): observers that start or stop together try again, 0.11 s apart, this many times."""
+
+
+def _set_autogroup_nice(nice: int) -> bool:
+    """Set this session's autogroup nice; False if the kernel has no autogroup or keeps refusing."""
+    for _ in range(AUTOGROUP_TRIES):
+        try:
+            with open(AUTOGROUP, "w") as f:
+                f.write(str(nice))
+            return True
+        except BlockingIOError:  # EAGAIN: another process changed one less than 100 ms ago
+            time.sleep(0.11)
+        except OSError:  # no autogroup in this kernel: the thread nice alone ranks it
+            return False
+    return False
 
 
 def die_with_parent(parent_pid: int) -> bool:

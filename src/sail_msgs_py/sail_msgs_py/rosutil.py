@@ -218,7 +218,12 @@ def spin_node(factory: Callable[[], Any], args: Sequence[str] | None = None) -> 
 
 
 def _close_node(node: Any) -> None:
-    """The node's own ``close()`` if it has one, then ``destroy_node()``; errors are not raised."""
+    """The node's own ``close()`` if it has one, then ``destroy_node()``; errors are not raised. A node run
+    at a lower priority (an observer) gets its session's default share back first, so that it finishes
+    (a bag) and exits promptly on a busy machine (:func:`sail_msgs_py.lifeline.restore_priority`)."""
+    from sail_msgs_py.lifeline import restore_priority
+
+    restore_priority()
     with contextlib.suppress(Exception):
         close = getattr(node, "close", None)
         if callable(close):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -162,3 +163,24 @@ def test_a_process_started_with_nice_runs_every_thread_at_that_priority(tmp_path
         assert low_words[5] == "10" and plain_words[5] == "0"
     with pytest.raises(ProcessError, match="nice 20 is outside 0-19"):
         NodeProcess("bad", ["true"], tmp_path / "bad.log", nice=20)
+
+
+RESTORE_REPORT = (
+    "from sail_msgs_py.lifeline import lower_priority, restore_priority\n"
+    "def group():\n"
+    "    return open('/proc/self/autogroup').read().split()[-1]\n"
+    "lower_priority(7)\n"
+    "low = group()\n"
+    "restore_priority()\n"
+    "print('low', low, 'restored', group(), flush=True)\n"
+)
+
+
+@pytest.mark.skipif(not Path("/proc/self/autogroup").exists(), reason="no autogroup scheduling in this kernel")
+def test_a_stopping_observer_gets_its_sessions_share_back(tmp_path: Path) -> None:
+    """restore_priority (as a node closes) sets the session's autogroup nice back to 0, which needs no
+    privilege; in a session of its own, as every supervised child has."""
+    res = subprocess.run([sys.executable, "-c", RESTORE_REPORT], capture_output=True, text=True, timeout=60,
+                         start_new_session=True)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == ["low", "7", "restored", "0"]
