@@ -79,8 +79,11 @@ def restore_priority() -> None:
     Called as a node stops: an observer at nice 10 (the bag recorder) must still finish its bag and exit
     promptly on a busy machine, where a session at nice 10 gets a tenth of another's share. Raising an
     autogroup's nice back to 0 needs no privilege (only a negative one does); the thread nice stays (it only
-    ranks the process's own threads against each other within its session).
+    ranks the process's own threads against each other within its session). Only a process that leads its
+    own session (a supervised child) does it: a node run from a terminal leaves that session's nice alone.
     """
+    if os.getsid(0) != os.getpid():
+        return
     try:
         with open(AUTOGROUP) as f:
             words = f.read().split()  # "/autogroup-123 nice 10"

@@ -166,21 +166,29 @@ def test_a_process_started_with_nice_runs_every_thread_at_that_priority(tmp_path
 
 
 RESTORE_REPORT = (
+    "import os\n"
     "from sail_msgs_py.lifeline import lower_priority, restore_priority\n"
     "def group():\n"
     "    return open('/proc/self/autogroup').read().split()[-1]\n"
     "lower_priority(7)\n"
     "low = group()\n"
+    "pid = os.fork()\n"
+    "if pid == 0:\n"
+    "    restore_priority()  # same session, not its leader: leaves the session alone\n"
+    "    os._exit(0)\n"
+    "os.waitpid(pid, 0)\n"
+    "member = group()\n"
     "restore_priority()\n"
-    "print('low', low, 'restored', group(), flush=True)\n"
+    "print('low', low, 'member', member, 'restored', group(), flush=True)\n"
 )
 
 
 @pytest.mark.skipif(not Path("/proc/self/autogroup").exists(), reason="no autogroup scheduling in this kernel")
 def test_a_stopping_observer_gets_its_sessions_share_back(tmp_path: Path) -> None:
     """restore_priority (as a node closes) sets the session's autogroup nice back to 0, which needs no
-    privilege; in a session of its own, as every supervised child has."""
+    privilege, in a process that leads its own session (every supervised child); a process that does not
+    (a node run from a terminal) leaves its session's nice alone."""
     res = subprocess.run([sys.executable, "-c", RESTORE_REPORT], capture_output=True, text=True, timeout=60,
                          start_new_session=True)
     assert res.returncode == 0, res.stderr
-    assert res.stdout.split() == ["low", "7", "restored", "0"]
+    assert res.stdout.split() == ["low", "7", "member", "7", "restored", "0"]
