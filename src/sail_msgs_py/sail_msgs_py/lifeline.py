@@ -57,6 +57,12 @@ def trampoline_argv(parent_pid: int, module: str | None, argv: Sequence[str], ni
         head += ["--nice", str(nice)]
     return [*head, "-m", module, *argv] if module is not None else [*head, "--", *argv]
 
+AUTOGROUP = "/proc/self/autogroup"
+AUTOGROUP_TRIES = 10
+"""Linux lets an unprivileged process change an autogroup's nice once per 100 ms system-wide (EAGAIN
+otherwise): observers that start or stop together try again, 0.11 s apart, this many times."""
+
+
 
 def lower_priority(nice: int) -> None:
     """Lower the CPU priority of this process and of every thread it will start: its nice value rises by
@@ -91,12 +97,6 @@ def restore_priority() -> None:
         return
     if words[-2:-1] == ["nice"] and words[-1].lstrip("-").isdigit() and int(words[-1]) > 0:
         _set_autogroup_nice(0)
-
-
-AUTOGROUP = "/proc/self/autogroup"
-AUTOGROUP_TRIES = 10
-"""Linux lets an unprivileged process change an autogroup's nice once per 100 ms system-wide (EAGAIN
-otherwise): observers that start or stop together try again, 0.11 s apart, this many times."""
 
 
 def _set_autogroup_nice(nice: int) -> bool:

@@ -134,8 +134,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"  stopped early: {s['stop_reason']}", file=sys.stdout)
     from sail_bringup.graph.overruns import overrun_warning
 
-    warning = overrun_warning(s.get("engine_details", {}).get("overruns", {}),
-                              s.get("engine_details", {}).get("real_time_factor"))
+    details = s.get("engine_details", {})
+    warning = overrun_warning(details.get("overruns", {}), details.get("real_time_factor"))
     if warning:
         print(f"  {warning}", file=sys.stdout)
     for name, path in result.files.items():
