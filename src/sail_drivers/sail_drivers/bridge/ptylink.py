@@ -148,15 +148,16 @@ class PtyCable:
                             data = os.read(src.master, CHUNK)
                         except (BlockingIOError, OSError):
                             continue
+                        # counted before they are written: whoever reads them at the far end then sees the count
+                        if src is self.a:
+                            self.bytes_a_to_b += len(data)
+                        else:
+                            self.bytes_b_to_a += len(data)
                         if dst.master >= 0:
                             try:
                                 os.write(dst.master, data)  # a wire: bytes nobody can take are lost
                             except (BlockingIOError, OSError):
                                 self.bytes_dropped += len(data)
-                        if src is self.a:
-                            self.bytes_a_to_b += len(data)
-                        else:
-                            self.bytes_b_to_a += len(data)
 
     def _wake(self) -> None:
         with contextlib.suppress(OSError):
