@@ -16,6 +16,9 @@ Foxglove clients subscribed to every topic: one reads everything, one never read
 subscribing (the slow client the server must drop for), in a process of their own at the default
 priority. It prints the node's CPU, the bytes per second it forwarded, what the reading client
 received, the clients' CPU and the outbox-full reports.
+The free-running trials run as ``sailbot run --realtime`` does (the simulator, the sensors and the
+pilot at real-time priority ``SCHED_FIFO`` where the machine permits it; printed per trial);
+``--no-realtime`` measures them at normal priority.
 Figures, not assertions: the result depends on the machine and its load (printed).
 """
 
@@ -41,6 +44,7 @@ from sail_bringup.engine.registry import RunOptions
 from sail_bringup.graph.overruns import node_overruns
 from sail_bringup.graph.run import GraphOptions, run_graph
 from sail_bringup.mission import load_mission
+from sail_msgs_py.lifeline import DEFAULT_RT_PRIORITY
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", "83")
@@ -125,6 +129,15 @@ async def _clients(url: str, stop_flag: Any, counts: list[int]) -> None:
         reader.messages.clear()
     await reader.close()
     await idle.close()
+
+
+def realtime_line(report: dict[str, Any] | None) -> str:
+    """What the trial's nodes ran at (``summary.json``'s ``engine_details.realtime``)."""
+    if report is None:
+        return "priority: normal (--no-realtime)"
+    n = len(report["granted"]) + len(report["refused"])
+    line = f"priority: SCHED_FIFO {report['priority']} for {len(report['granted'])} of {n} nodes"
+    return line + (f" (refused: {', '.join(report['refused'])})" if report["refused"] else "")
 
 
 def free_port() -> int:
@@ -226,7 +239,10 @@ def main() -> int:
     ap.add_argument("--skip-lockstep", action="store_true", help="no lock-step measurement")
     ap.add_argument("--live", action="store_true",
                     help="run the live view too, with a reading and a never-reading client on every topic")
+    ap.add_argument("--no-realtime", action="store_true",
+                    help="run the nodes at normal priority (default: as sailbot run --realtime)")
     args = ap.parse_args()
+    rt_priority = 0 if args.no_realtime else DEFAULT_RT_PRIORITY
     base = Path(tempfile.mkdtemp(prefix="sailbot-bench-graph-"))
     mission = load_mission(args.mission, [f"duration_s={args.sim_s}"])
     print(f"machine: {psutil.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start; "
@@ -244,8 +260,9 @@ def main() -> int:
             trial.extra[CLIENTS] = clients.process
         t0 = time.monotonic()
         try:
-            run_graph(mission, trial.run_dir, RunOptions(progress=False, plots=False, stop_when_done=False),
-                      GraphOptions(real_time_factor=rtf, observer=trial.observe, live_port=port))
+            res = run_graph(mission, trial.run_dir, RunOptions(progress=False, plots=False, stop_when_done=False),
+                            GraphOptions(real_time_factor=rtf, observer=trial.observe, live_port=port,
+                                         realtime_priority=rt_priority))
         finally:
             if clients is not None:
                 clients.stop_flag.set()
@@ -260,6 +277,7 @@ def main() -> int:
         total_cpu = sum(trial.cpu_percent(k) for k in trial.cpu1)
         print(f"{rtf:6g} {wall:8.1f} {(trial.sim1 - trial.sim0) / trial.span_s:9.1f} {sim_ov:13d} {pilot_ov:15d} "
               f"{total_cpu:7.0f}  {'pass' if ok else 'FAIL'}", flush=True)
+        print(f"    {realtime_line(res.summary['engine_details'].get('realtime'))}")
         if clients is not None:
             cpu = trial.cpu_percent("foxglove_node")
             print(f"    live: foxglove_node CPU {cpu:.1f} %; {live_report(trial.run_dir)}")

@@ -66,3 +66,16 @@ def test_lockstep_needs_the_graph_engine(tmp_path: Path) -> None:
     res = subprocess.run([str(SAILBOT), "run", str(SHORT), "--lockstep", "--engine", "inprocess", "--out",
                           str(tmp_path / "x")], capture_output=True, text=True, timeout=60, env=os.environ.copy())
     assert res.returncode == 2 and "--lockstep needs --engine graph" in res.stderr
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (("--lockstep", "--realtime"), "--realtime with --lockstep: lock-step nodes run flat out"),
+    (("--engine", "inprocess", "--realtime"), "--realtime needs --engine graph (got --engine inprocess)"),
+    (("--realtime", "--realtime-priority", "100"), "--realtime-priority 100 is out of range; allowed: 1 to 99"),
+])
+def test_realtime_is_refused_where_it_cannot_apply_before_anything_starts(tmp_path: Path, args: tuple[str, ...],
+                                                                         says: str) -> None:
+    res = subprocess.run([str(SAILBOT), "run", str(SHORT), *args, "--out", str(tmp_path / "x")],
+                         capture_output=True, text=True, timeout=60, env=os.environ.copy())
+    assert res.returncode == 2 and says in res.stderr, res.stderr
+    assert not (tmp_path / "x").exists()

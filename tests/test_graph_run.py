@@ -62,9 +62,9 @@ def test_the_free_running_graph_sails_the_course_and_shuts_down_cleanly(tmp_path
     assert "paused at t = " in sim_log.split("running at t = ", 1)[1], sim_log[-2000:]
 
 
-def start_run(out: Path) -> subprocess.Popen[str]:
+def start_run(out: Path, *extra: str) -> subprocess.Popen[str]:
     return subprocess.Popen([str(SAILBOT), "run", str(SHORT), "--engine", "graph", "--out", str(out),
-                             "--rtf", str(RTF), "--no-progress"],
+                             "--rtf", str(RTF), "--no-progress", *extra],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=os.environ.copy(),
                             start_new_session=True)
 
@@ -173,3 +173,53 @@ def test_sigterm_stops_the_run_like_ctrl_c(tmp_path: Path) -> None:
     assert node_pids(out) == []
     assert json.loads((out / "summary.json").read_text())["engine_details"]["stopped_by"] == "interrupt"
     assert (out / "bag" / "metadata.yaml").is_file(), "the bag must be finalised"
+
+
+TIMED_NODES = {"sim_node", "gps_node", "wind_vane_node", "imu_node", "water_speed_node", "guidance_node",
+               "heading_controller_node", "sail_controller_node"}
+
+
+def _node_name(pid: int) -> str:
+    argv = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+    return next(a.decode().removeprefix("__node:=") for a in argv if a.startswith(b"__node:="))
+
+
+def _thread_policies(pid: int) -> set[tuple[int, int]]:
+    """(policy, real-time priority) of every thread of ``pid`` (Fast DDS's and rclpy's included)."""
+    out = set()
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        with contextlib.suppress(OSError):  # a thread that has just ended
+            tid = int(task.name)
+            out.add((os.sched_getscheduler(tid), os.sched_getparam(tid).sched_priority))
+    return out
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_getscheduler"), reason="no real-time scheduling API (not Linux)")
+def test_realtime_runs_the_timed_nodes_at_fifo_priority_and_the_observers_as_before(tmp_path: Path) -> None:
+    """``--realtime``: every thread of the simulator, the sensor emulators and the pilot nodes runs under
+    SCHED_FIFO 10 where the machine permits it (root here in CI; else none does, and the run says so); the bag
+    recorder keeps its normal policy; summary.json records what each node got."""
+    import resource
+
+    soft = resource.getrlimit(resource.RLIMIT_RTPRIO)[0]
+    permitted = os.geteuid() == 0 or soft == resource.RLIM_INFINITY or soft >= 10
+    out = tmp_path / "run"
+    proc = start_run(out, "--realtime", "--no-plots")
+    try:
+        wait_running(out, proc)
+        policies = {_node_name(pid): _thread_policies(pid) for pid in node_pids(out)}
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err
+    assert TIMED_NODES | {"bag_recorder"} <= set(policies), sorted(policies)
+    want = {(os.SCHED_FIFO, 10)} if permitted else {(os.SCHED_OTHER, 0)}
+    assert {n: p for n, p in policies.items() if n in TIMED_NODES} == dict.fromkeys(TIMED_NODES, want)
+    assert policies["bag_recorder"] == {(os.SCHED_OTHER, 0)}
+    rt = json.loads((out / "summary.json").read_text())["engine_details"]["realtime"]
+    assert rt["priority"] == 10
+    assert set(rt["granted" if permitted else "refused"]) == TIMED_NODES
+    assert rt["refused" if permitted else "granted"] == []
+    assert ("warning: --realtime: SCHED_FIFO 10 was not permitted" in err) is not permitted

@@ -65,6 +65,9 @@ class NodeSpec:
     nice: int = 0
     """CPU priority below the others' (0-19): the observers that may fall behind (the recorder, the live
     view) run at :data:`OBSERVER_NICE`, so that they never delay the simulator, the sensors or the pilot."""
+    realtime: bool = False
+    """The run's timing is this node's (the simulator, the sensor emulators, the pilot, the HIL bridge and the
+    virtual microcontroller): with a launch's ``realtime_priority`` it runs at that real-time priority."""
 
     def ros_args(self, params_file: Path) -> list[str]:
         if not self.ros:
@@ -87,7 +90,11 @@ class GraphLaunch:
         use_sim_time: bool = True,
         domain_id: int | None = None,
         env: Mapping[str, str] | None = None,
+        realtime_priority: int = 0,
     ) -> None:
+        """``realtime_priority`` (1-99) > 0 runs the nodes marked ``realtime`` under ``SCHED_FIFO`` at that
+        priority where the machine permits it (:func:`sail_msgs_py.lifeline.raise_to_realtime`; each
+        refusal is noted in the node's log, and :meth:`realtime_report` says what each node got)."""
         self.run_dir = Path(run_dir)
         self.specs = list(specs)
         names = [s.name for s in self.specs]
@@ -95,6 +102,7 @@ class GraphLaunch:
         if dup:
             raise BringupError(f"graph has duplicate node names: {', '.join(dup)}")
         self.use_sim_time = use_sim_time
+        self.realtime_priority = realtime_priority
         self.env = ros_env(domain_id=domain_id, base=env)
         self.group = ProcessGroup(log_dir=self.run_dir / "logs")
         self.procs: dict[str, NodeProcess] = {}
@@ -127,7 +135,22 @@ class GraphLaunch:
             if (names is not None and s.name not in names) or s.name in self.procs:
                 continue
             args = s.ros_args(files[s.name]) if s.ros else list(s.extra_args)
-            self.procs[s.name] = self.group.start_python(s.name, s.module, args, env=self.env, nice=s.nice)
+            rt = self.realtime_priority if s.realtime else 0
+            self.procs[s.name] = self.group.start_python(s.name, s.module, args, env=self.env, nice=s.nice,
+                                                         realtime_priority=rt)
+
+    def realtime_report(self) -> dict[str, Any] | None:
+        """What the ``realtime`` nodes got, once they run: ``{"priority": P, "granted": [...], "refused":
+        [...]}`` (node names); None without ``realtime_priority``."""
+        if not self.realtime_priority:
+            return None
+        granted, refused = [], []
+        for s in self.specs:
+            if s.realtime and s.name in self.procs:
+                got = self.procs[s.name].scheduling()
+                ok = got is not None and got[0] == "SCHED_FIFO" and got[1] == self.realtime_priority
+                (granted if ok else refused).append(s.name)
+        return {"priority": self.realtime_priority, "granted": granted, "refused": refused}
 
     def check_alive(self) -> None:
         """Raise :class:`NodeDiedError` for the first node that has exited."""

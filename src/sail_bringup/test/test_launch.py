@@ -10,6 +10,7 @@ import yaml
 
 from sail_bringup.errors import BringupError
 from sail_bringup.launch import GraphLaunch, NodeDiedError, NodeSpec
+from sail_bringup.mission import load_mission
 from sail_msgs_py.rosutil import READY_PATTERN
 
 
@@ -69,6 +70,26 @@ def test_only_nodes_that_read_the_clock_get_sim_time(tmp_path: Path) -> None:
                 for name, p in files.items()}
     assert {n for n, v in sim_time.items() if not v} == set(SENSOR_NODES.values())
     assert sim_time["sim_node"] and sim_time["guidance_node"] and sim_time["heading_controller_node"]
+
+
+def test_the_timed_nodes_are_marked_realtime_and_the_observers_are_not(tmp_path: Path) -> None:
+    """--realtime raises the nodes whose timing is the run (simulator, sensors, pilot, HIL bridge and
+    virtual MCU), never the observers (the recorder, the live view), which run at a lower priority instead."""
+    from sail_bringup.engine.world import build_world
+    from sail_bringup.graph.hil import HilSetup, hil_specs
+    from sail_bringup.graph.live import live_spec
+    from sail_bringup.graph.specs import PILOT_NODES, SENSOR_NODES, graph_specs, recorder_spec
+
+    world = build_world(load_mission("default"))
+    specs = graph_specs(world, tmp_path, rtf=10.0)
+    ports = dict.fromkeys(("gps", "wind", "compass"), "/dev/null")
+    specs += hil_specs(HilSetup(), ports, ports, tmp_path / "m.yaml", (48.0, -4.0), 1.0, tmp_path)
+    specs += [recorder_spec(tmp_path / "bag"), live_spec(8765, world=world)]
+    timed = {"sim_node", *SENSOR_NODES.values(), *PILOT_NODES, "serial_bridge_node", "virtual_mcu"}
+    assert {s.name for s in specs if s.realtime} == timed
+    assert all(s.nice > 0 for s in specs if not s.realtime)
+    launch = GraphLaunch(tmp_path, specs)
+    assert launch.realtime_report() is None  # not asked for
 
 
 @pytest.mark.parametrize("overrides, rtf, period_s", [

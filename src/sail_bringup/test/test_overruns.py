@@ -37,6 +37,9 @@ def test_the_counts_of_the_nodes_own_reports(tmp_path: Path) -> None:
     warning = overrun_warning(got, 50.0)
     assert warning is not None and "--rtf 50" in warning
     assert "guidance_node" in warning and "sim_node 2" in warning and "heading_controller_node" not in warning
+    assert "--realtime, a lower --rtf" in warning
+    already = overrun_warning(got, 50.0, realtime=True)  # the nodes already ran at real-time priority
+    assert already is not None and "--realtime" not in already and "a lower --rtf, or --lockstep" in already
 
 
 def test_no_warning_when_every_count_is_zero(tmp_path: Path) -> None:

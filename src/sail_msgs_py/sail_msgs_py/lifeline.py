@@ -2,14 +2,17 @@
 
 :class:`sail_msgs_py.procs.NodeProcess` starts every child through this trampoline::
 
-    python -m sail_msgs_py.lifeline --parent PID -m MODULE ARGS...   # run MODULE as __main__
-    python -m sail_msgs_py.lifeline --parent PID -- PROGRAM ARGS...  # exec PROGRAM
+    python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -m MODULE ARGS...   # as __main__
+    python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -- PROGRAM ARGS...  # exec PROGRAM
 
 It runs in the child after ``exec``, as an ordinary process with one thread, and:
 
 1. asks the kernel to send it SIGTERM when its parent dies (Linux ``prctl(PR_SET_PDEATHSIG)``);
 2. checks that the parent is still ``PID`` (it may have died before step 1) and otherwise stops at once;
-3. runs ``MODULE`` as ``__main__`` (as ``python -m`` does) or ``exec``s ``PROGRAM`` (the death signal is
+3. sets its CPU priority, if asked: lower (``--nice N``, :func:`lower_priority`) or real-time
+   (``--realtime P``, :func:`raise_to_realtime`), before any thread exists, so that every thread of the
+   program has it;
+4. runs ``MODULE`` as ``__main__`` (as ``python -m`` does) or ``exec``s ``PROGRAM`` (the death signal is
    kept across ``execve``).
 
 Why not ``preexec_fn``: Python documents it as not safe in a process with threads (the
@@ -44,17 +47,31 @@ finalises its bag."""
 
 MAX_NICE = 19
 """The lowest CPU priority (highest nice value) Linux has."""
+MAX_RT_PRIORITY = 99
+"""The highest ``SCHED_FIFO`` priority Linux has (1 is the lowest; every real-time thread runs before any
+ordinary one)."""
+DEFAULT_RT_PRIORITY = 10
+"""The ``SCHED_FIFO`` priority of ``sailbot run --realtime``: above every ordinary process, below the
+kernel's interrupt threads (50) and watchdogs (99)."""
 
 
-def trampoline_argv(parent_pid: int, module: str | None, argv: Sequence[str], nice: int = 0) -> list[str]:
+def trampoline_argv(parent_pid: int, module: str | None, argv: Sequence[str], nice: int = 0,
+                    realtime_priority: int = 0) -> list[str]:
     """The command line that runs ``module`` (with ``argv`` as its arguments), or the program ``argv``,
     under this trampoline, with this interpreter; ``nice`` > 0 runs it at a lower CPU priority
-    (:func:`lower_priority`)."""
+    (:func:`lower_priority`), ``realtime_priority`` > 0 at that real-time priority where the machine
+    allows it (:func:`raise_to_realtime`). Not both."""
     if not 0 <= nice <= MAX_NICE:
         raise ValueError(f"nice {nice} is outside 0-{MAX_NICE} (a child can only be given a lower priority)")
+    if not 0 <= realtime_priority <= MAX_RT_PRIORITY:
+        raise ValueError(f"real-time priority {realtime_priority} is outside 1-{MAX_RT_PRIORITY} (0: none)")
+    if nice and realtime_priority:
+        raise ValueError(f"nice {nice} and real-time priority {realtime_priority}: a process gets one or the other")
     head = [sys.executable, "-m", __name__, "--parent", str(parent_pid)]
     if nice:
         head += ["--nice", str(nice)]
+    if realtime_priority:
+        head += ["--realtime", str(realtime_priority)]
     return [*head, "-m", module, *argv] if module is not None else [*head, "--", *argv]
 
 AUTOGROUP = "/proc/self/autogroup"
@@ -113,6 +130,36 @@ def _set_autogroup_nice(nice: int) -> bool:
     return False
 
 
+def raise_to_realtime(priority: int) -> str | None:
+    """Run this process, and every thread it will start, under ``SCHED_FIFO`` at ``priority`` (1-99): it then
+    runs as soon as it is ready, before any ordinary process, on whichever CPU is free. None when done, else
+    why not (the process goes on at its normal priority).
+
+    It needs root, ``CAP_SYS_NICE`` or an ``RLIMIT_RTPRIO`` of at least ``priority`` (``ulimit -r``; e.g. a
+    line ``@realtime - rtprio 99`` in ``/etc/security/limits.conf``, as for ros2_control). Linux caps what
+    all real-time threads may take at ``/proc/sys/kernel/sched_rt_runtime_us`` per second (95 % by default),
+    so a process that cannot keep up still leaves the rest of the machine a share.
+    """
+    if not hasattr(os, "sched_setscheduler"):
+        return "this system has no sched_setscheduler (not Linux)"
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except PermissionError:
+        limit = _rtprio_limit()
+        return (f"SCHED_FIFO {priority} is not permitted here (needs root, CAP_SYS_NICE or an RLIMIT_RTPRIO "
+                f"of at least {priority}; this process has {limit}: see `ulimit -r`)")
+    except OSError as exc:
+        return f"SCHED_FIFO {priority}: {exc.strerror}"
+    return None
+
+
+def _rtprio_limit() -> str:
+    import resource
+
+    soft, _hard = resource.getrlimit(resource.RLIMIT_RTPRIO)
+    return "unlimited" if soft == resource.RLIM_INFINITY else str(soft)
+
+
 def die_with_parent(parent_pid: int) -> bool:
     """Get :data:`DEATH_SIGNAL` when the parent dies; False if the parent (``parent_pid``) is already gone.
 
@@ -126,13 +173,15 @@ def die_with_parent(parent_pid: int) -> bool:
     return os.getppid() == parent_pid
 
 
-USAGE = """usage: python -m sail_msgs_py.lifeline --parent PID [--nice N] -m MODULE [ARGS...]
-       python -m sail_msgs_py.lifeline --parent PID [--nice N] -- PROGRAM [ARGS...]
+USAGE = """usage: python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -m MODULE [ARGS...]
+       python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -- PROGRAM [ARGS...]
 
 Run MODULE as __main__ (like python -m), or exec PROGRAM, so that it gets SIGTERM when this
 process's parent dies; it stops at once if its parent is not (or no longer) PID. --nice N (0-19)
-runs it at a lower CPU priority.
+runs it at a lower CPU priority; --realtime P (1-99) at real-time priority SCHED_FIFO P where the
+machine permits it (root, CAP_SYS_NICE or `ulimit -r` >= P), else at its normal priority with a note.
 """
+PRIORITY_OPTIONS = {"--nice": MAX_NICE, "--realtime": MAX_RT_PRIORITY}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -141,12 +190,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args[:1] in (["-h"], ["--help"]):
         print(USAGE, end="")
         return 0
-    nice = 0
-    if len(args) >= 4 and args[2] == "--nice":
-        if not args[3].isdigit() or int(args[3]) > MAX_NICE:
-            print(USAGE + f"lifeline: error: --nice {args[3]!r}: allowed 0-{MAX_NICE}", file=sys.stderr)
+    chosen: dict[str, int] = {}
+    while len(args) >= 4 and args[2] in PRIORITY_OPTIONS:
+        opt, value, top = args[2], args[3], PRIORITY_OPTIONS[args[2]]
+        low = 1 if opt == "--realtime" else 0
+        if not value.isdigit() or not low <= int(value) <= top:
+            print(USAGE + f"lifeline: error: {opt} {value!r}: allowed {low}-{top}", file=sys.stderr)
             return 2
-        nice, args = int(args[3]), args[:2] + args[4:]
+        chosen[opt], args = int(value), args[:2] + args[4:]
+    if len(chosen) > 1:
+        print(USAGE + "lifeline: error: --nice and --realtime: give one or the other", file=sys.stderr)
+        return 2
     if len(args) < 4 or args[0] != "--parent" or not args[1].isdigit() or args[2] not in ("-m", "--"):
         print(USAGE + f"lifeline: error: bad arguments {args[:4]!r}", file=sys.stderr)
         return 2
@@ -155,7 +209,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not die_with_parent(parent):
         print(f"lifeline: parent {parent} is gone; not starting {module or rest[0]}", file=sys.stderr)
         return 128 + int(DEATH_SIGNAL)
-    lower_priority(nice)
+    lower_priority(chosen.get("--nice", 0))
+    if chosen.get("--realtime"):
+        why_not = raise_to_realtime(chosen["--realtime"])
+        if why_not is not None:
+            print(f"lifeline: real-time priority: {why_not}; running at normal priority", file=sys.stderr)
     if module is None:
         try:
             os.execvp(rest[0], rest)

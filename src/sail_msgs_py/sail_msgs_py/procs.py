@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from sail_msgs_py.errors import ProcessError
-from sail_msgs_py.lifeline import MAX_NICE, trampoline_argv
+from sail_msgs_py.lifeline import MAX_NICE, MAX_RT_PRIORITY, trampoline_argv
 
 DISCOVERY_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
 DOMAIN_ENV = "ROS_DOMAIN_ID"
@@ -64,9 +64,12 @@ class NodeProcess:
         cwd: Path | None = None,
         module: str | None = None,
         nice: int = 0,
+        realtime_priority: int = 0,
     ) -> None:
         """``argv`` is the program and its arguments, or with ``module`` the module's arguments only;
-        ``nice`` (0-19) > 0 runs it at a lower CPU priority (:func:`sail_msgs_py.lifeline.lower_priority`)."""
+        ``nice`` (0-19) > 0 runs it at a lower CPU priority (:func:`sail_msgs_py.lifeline.lower_priority`),
+        ``realtime_priority`` (1-99) at that ``SCHED_FIFO`` priority where the machine permits it
+        (:func:`sail_msgs_py.lifeline.raise_to_realtime`; :meth:`scheduling` says what it got)."""
         self.name = name
         self.module = module
         self.argv = [sys.executable, "-m", module, *argv] if module is not None else list(argv)
@@ -77,7 +80,13 @@ class NodeProcess:
         if not 0 <= nice <= MAX_NICE:
             raise ProcessError(f"{name}: nice {nice} is outside 0-{MAX_NICE} (a child can only be given a lower "
                                "priority)")
+        if not 0 <= realtime_priority <= MAX_RT_PRIORITY:
+            raise ProcessError(f"{name}: real-time priority {realtime_priority} is outside 1-{MAX_RT_PRIORITY} "
+                               "(0: none)")
+        if nice and realtime_priority:
+            raise ProcessError(f"{name}: nice {nice} and real-time priority {realtime_priority}: one or the other")
         self.nice = nice
+        self.realtime_priority = realtime_priority
         self._popen: subprocess.Popen[bytes] | None = None
 
     @classmethod
@@ -102,7 +111,7 @@ class NodeProcess:
                                    f"(nor found on PATH)")
         self.log_path.parent.mkdir(parents=True, exist_ok=True)
         # the child dies with this process (lifeline); start_new_session is done by subprocess in C
-        argv = trampoline_argv(os.getpid(), self.module, self._args, self.nice)
+        argv = trampoline_argv(os.getpid(), self.module, self._args, self.nice, self.realtime_priority)
         with open(self.log_path, "wb") as log:
             try:
                 self._popen = subprocess.Popen(
@@ -112,6 +121,20 @@ class NodeProcess:
             except OSError as exc:
                 raise ProcessError(f"{self.name}: cannot start {self.argv[0]!r}: {exc}") from exc
         return self
+
+    def scheduling(self) -> tuple[str, int] | None:
+        """The running process's scheduling policy and real-time priority, e.g. ``("SCHED_FIFO", 10)`` or
+        ``("SCHED_OTHER", 0)``; None when it is not running (or not Linux)."""
+        pid = self.pid
+        if pid is None or not self.alive or not hasattr(os, "sched_getscheduler"):
+            return None
+        try:
+            policy, param = os.sched_getscheduler(pid), os.sched_getparam(pid)
+        except OSError:  # it has just exited
+            return None
+        names = {getattr(os, n): n for n in ("SCHED_OTHER", "SCHED_BATCH", "SCHED_IDLE", "SCHED_FIFO", "SCHED_RR")
+                 if hasattr(os, n)}
+        return names.get(policy, str(policy)), param.sched_priority
 
     def poll(self) -> int | None:
         """The exit code, or None while it runs (or before start)."""

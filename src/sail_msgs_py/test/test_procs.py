@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -130,11 +131,17 @@ def test_lifeline_does_not_start_an_orphan_and_explains_its_arguments() -> None:
     assert res.returncode == 143 and "started" not in res.stdout
     assert "lifeline: parent 1 is gone; not starting" in res.stderr
     res = subprocess.run([*lifeline, "--parent", "x", "-m"], capture_output=True, text=True, timeout=60)
-    assert res.returncode == 2 and "usage: python -m sail_msgs_py.lifeline --parent PID [--nice N] -m MODULE" \
-        in res.stderr
+    assert res.returncode == 2 and \
+        "usage: python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -m MODULE" in res.stderr
     res = subprocess.run([*lifeline, "--parent", "1", "--nice", "25", "--", "true"], capture_output=True, text=True,
                          timeout=60)
     assert res.returncode == 2 and "--nice '25': allowed 0-19" in res.stderr
+    res = subprocess.run([*lifeline, "--parent", "1", "--realtime", "0", "--", "true"], capture_output=True,
+                         text=True, timeout=60)
+    assert res.returncode == 2 and "--realtime '0': allowed 1-99" in res.stderr
+    res = subprocess.run([*lifeline, "--parent", "1", "--nice", "5", "--realtime", "5", "--", "true"],
+                         capture_output=True, text=True, timeout=60)
+    assert res.returncode == 2 and "--nice and --realtime: give one or the other" in res.stderr
     res = subprocess.run([*lifeline, "--help"], capture_output=True, text=True, timeout=60)
     assert res.returncode == 0 and "SIGTERM" in res.stdout
 
@@ -192,3 +199,74 @@ def test_a_stopping_observer_gets_its_sessions_share_back(tmp_path: Path) -> Non
                          start_new_session=True)
     assert res.returncode == 0, res.stderr
     assert res.stdout.split() == ["low", "7", "member", "7", "restored", "0"]
+
+
+RT_REPORT = (
+    "import os, threading, time\n"
+    "box = []\n"
+    "t = threading.Thread(target=lambda: box.append((os.sched_getscheduler(0), os.sched_getparam(0).sched_priority)))\n"
+    "t.start(); t.join()\n"
+    "print('main', os.sched_getscheduler(0), os.sched_getparam(0).sched_priority, 'thread', *box[0], flush=True)\n"
+    "time.sleep(30)\n"
+)
+
+
+def _rt_permitted(priority: int) -> bool:
+    """What Linux allows an unprivileged process: SCHED_FIFO up to RLIMIT_RTPRIO; root (CAP_SYS_NICE) any."""
+    import resource
+
+    soft = resource.getrlimit(resource.RLIMIT_RTPRIO)[0]
+    return os.geteuid() == 0 or soft == resource.RLIM_INFINITY or soft >= priority
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_setscheduler"), reason="no real-time scheduling API (not Linux)")
+def test_a_process_started_at_realtime_priority_runs_every_thread_there(tmp_path: Path) -> None:
+    """Where the machine permits it (root here in CI), the child and every thread it starts run under
+    SCHED_FIFO at the priority asked, and scheduling() says so; where it does not, the child runs anyway, at
+    normal priority, and its log says why."""
+    with ProcessGroup(tmp_path) as group:
+        rt = group.start_exe("rt", [sys.executable, "-c", RT_REPORT], realtime_priority=5)
+        plain = group.start_exe("plain", [sys.executable, "-c", RT_REPORT])
+        for p in (rt, plain):
+            p.wait_for_log(r"main \d+ \d+ thread \d+ \d+", 60)
+        got_rt, got_plain = rt.scheduling(), plain.scheduling()
+    fifo, other = str(os.SCHED_FIFO), str(os.SCHED_OTHER)
+    def report(p: NodeProcess) -> list[str]:
+        return next(line for line in p.log_text().splitlines() if line.startswith("main ")).split()
+
+    words = report(rt)
+    if _rt_permitted(5):
+        assert words == ["main", fifo, "5", "thread", fifo, "5"], rt.log_text()
+        assert got_rt == ("SCHED_FIFO", 5)
+    else:
+        assert words == ["main", other, "0", "thread", other, "0"], rt.log_text()
+        assert "lifeline: real-time priority: SCHED_FIFO 5 is not permitted here" in rt.log_text()
+        assert got_rt == ("SCHED_OTHER", 0)
+    assert report(plain) == ["main", other, "0", "thread", other, "0"]
+    assert got_plain == ("SCHED_OTHER", 0)
+    assert rt.scheduling() is None  # stopped
+    with pytest.raises(ProcessError, match="real-time priority 100 is outside 1-99"):
+        NodeProcess("bad", ["true"], tmp_path / "bad.log", realtime_priority=100)
+    with pytest.raises(ProcessError, match="nice 5 and real-time priority 5: one or the other"):
+        NodeProcess("bad", ["true"], tmp_path / "bad.log", nice=5, realtime_priority=5)
+
+
+@pytest.mark.skipif(shutil.which("setpriv") is None or os.geteuid() != 0,
+                    reason="needs root and setpriv (util-linux) to start a child without CAP_SYS_NICE")
+def test_a_refused_realtime_priority_is_explained_and_the_program_still_runs() -> None:
+    """A child without CAP_SYS_NICE and with RLIMIT_RTPRIO 0 (an ordinary user's default) is refused
+    SCHED_FIFO: the lifeline says why, names the limit, and runs the program at normal priority."""
+    code = (
+        "import os, subprocess, sys\n"
+        "r = subprocess.run(['setpriv', '--bounding-set=-sys_nice', '--inh-caps=-sys_nice', sys.executable, '-m',\n"
+        "    'sail_msgs_py.lifeline', '--parent', str(os.getpid()), '--realtime', '7', '--', sys.executable, '-c',\n"
+        "    'import os; print(\"policy\", os.sched_getscheduler(0))'], capture_output=True, text=True,\n"
+        "    preexec_fn=lambda: __import__('resource').setrlimit(__import__('resource').RLIMIT_RTPRIO, (0, 0)))\n"
+        "print(r.returncode, r.stdout.strip(), '|', r.stderr.strip())\n"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stderr
+    out = res.stdout
+    assert out.startswith(f"0 policy {os.SCHED_OTHER} |"), out
+    assert ("lifeline: real-time priority: SCHED_FIFO 7 is not permitted here (needs root, CAP_SYS_NICE or an "
+            "RLIMIT_RTPRIO of at least 7; this process has 0: see `ulimit -r`); running at normal priority") in out

@@ -26,6 +26,7 @@ DEFAULT_RTF = 10.0
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from sail_bringup.engine.registry import DEFAULT_ENGINE, engine_names
+    from sail_msgs_py.lifeline import DEFAULT_RT_PRIORITY
 
     parser.add_argument("mission", metavar="MISSION", help="mission file, or a preset name in config/missions/")
     parser.add_argument("--engine", default=DEFAULT_ENGINE, choices=engine_names(),
@@ -54,6 +55,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        help="lock-step: the simulator advances a clock step only once every node has acknowledged "
                             "the previous one; deterministic (the summary equals --engine inprocess), as fast as "
                             "the nodes go (--rtf is not used); not with --hil")
+    graph.add_argument("--realtime", action="store_true",
+                       help="run the simulator, the sensors, the pilot and the HIL nodes at real-time priority "
+                            "(SCHED_FIFO) so that no other process delays them: a node is served the moment its "
+                            "clock tick arrives (at high --rtf a tick lasts a few milliseconds). Needs root, "
+                            "CAP_SYS_NICE or `ulimit -r` >= the priority, else they run at normal priority with a "
+                            "warning; not with --lockstep")
+    graph.add_argument("--realtime-priority", metavar="PRIO", type=int, default=DEFAULT_RT_PRIORITY,
+                       help=f"the SCHED_FIFO priority of --realtime, 1-99 (default {DEFAULT_RT_PRIORITY}: above "
+                            "every ordinary process, below the kernel's interrupt threads)")
     graph.add_argument("--hil", metavar="SPEC", default=None,
                        help="put a microcontroller in the loop instead of the pilot nodes: 'virtual' (the virtual "
                             "MCU on pty cables) or gps=DEV,wind=DEV,compass=DEV (a physical one, real time only)")
@@ -74,6 +84,7 @@ def run(args: argparse.Namespace) -> int:
     from sail_bringup.engine import RunOptions, get_engine
     from sail_bringup.errors import UsageError
     from sail_bringup.mission import load_mission
+    from sail_msgs_py.lifeline import MAX_RT_PRIORITY
 
     if not (args.trajectory_period > 0):
         raise UsageError(f"--trajectory-period {args.trajectory_period!r} must be > 0 s")
@@ -96,6 +107,15 @@ def run(args: argparse.Namespace) -> int:
 
             raise UsageError(lockstep_hil_error(hil))
         rtf = hil_real_time_factor(hil, args.rtf, DEFAULT_RTF)
+    if not 1 <= args.realtime_priority <= MAX_RT_PRIORITY:
+        raise UsageError(f"--realtime-priority {args.realtime_priority!r} is out of range; allowed: 1 to "
+                         f"{MAX_RT_PRIORITY}")
+    if args.realtime:
+        if args.engine != "graph":
+            raise UsageError(f"--realtime needs --engine graph (got --engine {args.engine})")
+        if args.lockstep:
+            raise UsageError("--realtime with --lockstep: lock-step nodes run flat out, and at real-time priority "
+                             "they would take the machine from everything else; use one or the other")
     if args.live and args.engine != "graph":
         raise UsageError(f"--live needs --engine graph (got --engine {args.engine})")
     if not 1 <= args.live_port <= 65535:
@@ -108,7 +128,8 @@ def run(args: argparse.Namespace) -> int:
         from sail_bringup.graph.run import GraphOptions
 
         extra = GraphOptions(real_time_factor=rtf, record=not args.no_record, bag_dir=args.record, hil=hil,
-                             lockstep=args.lockstep, live_port=args.live_port if args.live else None)
+                             lockstep=args.lockstep, live_port=args.live_port if args.live else None,
+                             realtime_priority=args.realtime_priority if args.realtime else 0)
     options = RunOptions(progress=not args.no_progress, trajectory_period_s=args.trajectory_period,
                          plots=not args.no_plots, stop_when_done=not args.full_duration, engine_options=extra)
     if args.live:
@@ -135,7 +156,9 @@ def run(args: argparse.Namespace) -> int:
     from sail_bringup.graph.overruns import overrun_warning
 
     details = s.get("engine_details", {})
-    warning = overrun_warning(details.get("overruns", {}), details.get("real_time_factor"))
+    rt = details.get("realtime")
+    warning = overrun_warning(details.get("overruns", {}), details.get("real_time_factor"),
+                              realtime=bool(rt and rt["granted"]))
     if warning:
         print(f"  {warning}", file=sys.stdout)
     for name, path in result.files.items():

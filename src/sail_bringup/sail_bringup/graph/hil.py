@@ -97,10 +97,10 @@ def hil_specs(setup: HilSetup, bridge_ports: Mapping[str, str], mcu_ports: Mappi
     for k in LINKS:
         values[f"{k}_port"], values[f"{k}_baud"] = bridge_ports[k], setup.baud
     specs = [NodeSpec(BRIDGE, info.module, validate(info.specs(), values, where=BRIDGE), package=info.package,
-                      executable=BRIDGE)]
+                      executable=BRIDGE, realtime=True)]
     if setup.virtual:
         specs.append(NodeSpec(
-            MCU, "sail_bringup.cli.main", {}, ros=False, ready_pattern=MCU_READY,
+            MCU, "sail_bringup.cli.main", {}, ros=False, ready_pattern=MCU_READY, realtime=True,
             extra_args=["mcu", "--gps-port", mcu_ports["gps"], "--wind-port", mcu_ports["wind"],
                         "--compass-port", mcu_ports["compass"], "--mission", str(mission_file),
                         "--time-scale", f"{time_scale:g}", "--baud", str(setup.baud),

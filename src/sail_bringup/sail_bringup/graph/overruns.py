@@ -41,12 +41,15 @@ def node_overruns(logs_dir: Path) -> dict[str, int]:
     return out
 
 
-def overrun_warning(overruns: dict[str, int], real_time_factor: float | None) -> str | None:
-    """A one-line warning naming the nodes that missed periods, or None when every count is zero."""
+def overrun_warning(overruns: dict[str, int], real_time_factor: float | None,
+                    realtime: bool = False) -> str | None:
+    """A one-line warning naming the nodes that missed periods, or None when every count is zero;
+    ``realtime``: the nodes already ran at real-time priority (so it is not advised)."""
     late = {k: v for k, v in overruns.items() if v}
     if not late:
         return None
     at = f" at --rtf {real_time_factor:g}" if real_time_factor is not None else ""
     who = ", ".join(f"{k} {v}" for k, v in late.items())
+    cures = "a lower --rtf, or --lockstep" if realtime else "--realtime, a lower --rtf, or --lockstep"
     return (f"warning: missed periods{at} ({who}): the machine did not keep up, so the pilot acted late; "
-            f"a lower --rtf, or --lockstep, sails on time")
+            f"{cures} sails on time")

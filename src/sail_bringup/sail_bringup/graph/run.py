@@ -45,6 +45,7 @@ from sail_bringup.graph.specs import (
 from sail_bringup.launch import GraphLaunch, NodeDiedError, NodeSpec
 from sail_bringup.mission import Mission
 from sail_msgs_py import topics
+from sail_msgs_py.lifeline import MAX_RT_PRIORITY
 from sail_msgs_py.lockstep import step_time_s
 from sail_msgs_py.rosutil import CLOCK_MATCHED_PATTERN, READY_PATTERN, ros_session
 
@@ -73,6 +74,10 @@ class GraphOptions:
     lockstep: bool = False
     """Lock-step (:mod:`sail_msgs_py.lockstep`): deterministic, as fast as the nodes acknowledge the steps;
     the summary then equals the in-process engine's in every shared field. Not with a microcontroller."""
+    realtime_priority: int = 0
+    """> 0 (1-99): the simulator, the sensors, the pilot and the HIL nodes run under ``SCHED_FIFO`` at this
+    priority where the machine permits it (``sailbot run --realtime``): a node is then served the moment its
+    ``/clock`` tick arrives, whatever else the machine runs. Not with ``lockstep`` (its nodes run flat out)."""
     live_port: int | None = None
     """Also start the live view (``foxglove_node``) on this port; None: no live view."""
     observer: Callable[[str, float], None] | None = None
@@ -114,6 +119,12 @@ def run_graph(mission: Mission, out_dir: str | Path, options: RunOptions | None 
     graph = graph or extra or GraphOptions()
     if graph.lockstep and graph.hil is not None:
         raise UsageError(lockstep_hil_error(graph.hil))
+    if graph.lockstep and graph.realtime_priority:
+        raise UsageError("--realtime with --lockstep: in lock-step every node runs as fast as the others "
+                         "acknowledge, flat out, and at real-time priority they would take the machine from "
+                         "everything else; --realtime is for free-running runs (--rtf)")
+    if not 0 <= graph.realtime_priority <= MAX_RT_PRIORITY:
+        raise UsageError(f"real-time priority {graph.realtime_priority}: allowed 1-{MAX_RT_PRIORITY}")
     if graph.hil is not None:
         graph = replace(graph, pilot_nodes=False)
     out = Path(out_dir)
@@ -169,7 +180,7 @@ def _referee(world: Any) -> tuple[Any, Any]:
 def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], options: RunOptions,
          graph: GraphOptions, bag_dir: Path, referee: tuple[Any, Any] | None) -> RunResult:
     mission = world.mission
-    launch = GraphLaunch(out, specs, use_sim_time=True)
+    launch = GraphLaunch(out, specs, use_sim_time=True, realtime_priority=graph.realtime_priority)
     events = EventWriter(out / "events.csv")
     stop = stop_order([s.name for s in specs], first=("foxglove_node", MCU), last=(RECORDER,))
     t_wall0 = time.monotonic()
@@ -177,6 +188,7 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
     interrupted = False
     monitor: GraphMonitor | None = None
     sim_end_s, codes = 0.0, {}
+    realtime: dict[str, Any] | None = None
     try:
         with ros_session([]):
             rows = None
@@ -189,6 +201,8 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
             try:
                 launch.start()
                 launch.wait_for_logs({s.name: s.ready_pattern for s in specs}, graph.startup_timeout_s)
+                realtime = launch.realtime_report()
+                _warn_realtime(realtime)
                 monitor.wait_connected(_expected_links(graph.record, graph.pilot_nodes, extra, graph.lockstep),
                                        graph.startup_timeout_s)
                 # every node on sim time has matched /clock from its side (sim_node checks its side on start)
@@ -221,6 +235,7 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
         events.close()
     wall = time.monotonic() - t_wall0
     summary = _summary(world, monitor, sim_end_s, graph, codes, bag_dir, died, interrupted)
+    summary["engine_details"]["realtime"] = realtime
     summary["engine_details"]["overruns"] = node_overruns(launch.run_dir / "logs")  # written as the nodes stopped
     write_summary(out / "summary.json", summary)
     files = {"summary": out / "summary.json", "mission": out / "mission.yaml", "params": launch.params_dir(),
@@ -237,6 +252,15 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
     if interrupted:
         raise KeyboardInterrupt
     return RunResult(out, summary, bool(summary["success"]), wall, sim_end_s, files)
+
+
+def _warn_realtime(report: dict[str, Any] | None) -> None:
+    """One line on stderr when ``--realtime`` was refused for some node (the nodes' logs say why)."""
+    if report is None or not report["refused"]:
+        return
+    print(f"warning: --realtime: SCHED_FIFO {report['priority']} was not permitted for "
+          f"{', '.join(report['refused'])}; they run at normal priority (it needs root, CAP_SYS_NICE or "
+          f"`ulimit -r` >= {report['priority']}; the reason is in each node's log)", file=sys.stderr)
 
 
 def _tell(graph: GraphOptions, event: str, sim_s: float) -> None:

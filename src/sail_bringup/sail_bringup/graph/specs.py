@@ -169,14 +169,14 @@ def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = Tru
         sim.update(lockstep=True, clock_phase_s=0.0, lockstep_sensors=list(SENSOR_NODES.values()),
                    lockstep_pilots=[*PILOT_NODES, MONITOR_NODE],
                    lockstep_row_period_s=float(lockstep_row_period_s), lockstep_end_s=float(m.duration_s))
-    specs = [_spec("sim_node", sim, namespace=namespace)]
+    specs = [_spec("sim_node", sim, namespace=namespace, realtime=True)]
     for kind, node in SENSOR_NODES.items():
         values = _sensor_values(getattr(world.sensors.config, kind), kind)
         values["seed"] = int(m.seed)
         values.update(lock)
         if kind == "gps":
             values["origin_lat_deg"], values["origin_lon_deg"] = m.origin_lat_deg, m.origin_lon_deg
-        specs.append(_spec(node, values, namespace=namespace, sim_time=False))  # stamps from /sim/odom only
+        specs.append(_spec(node, values, namespace=namespace, sim_time=False, realtime=True))  # stamps: /sim/odom
     if pilot_nodes:
         pv = pilot_values(world.pilot.config)
         polar = str(world.polar_path) if world.polar_path is not None else ""
@@ -184,11 +184,11 @@ def graph_specs(world: World, run_dir: Path, rtf: float, pilot_nodes: bool = Tru
         guidance = dict(pv, **lock, polar=polar, origin_lat_deg=m.origin_lat_deg, origin_lon_deg=m.origin_lon_deg,
                         geo_model=m.geo_model, waypoints_enu_m=marks,
                         waypoint_radii_m=[float(w.radius_m) for w in m.waypoints])
-        specs.append(_spec("guidance_node", guidance, namespace=namespace))
+        specs.append(_spec("guidance_node", guidance, namespace=namespace, realtime=True))
         for name in PILOT_NODES[1:]:
             known = {p.name for p in NODES[name].specs()}
             specs.append(_spec(name, {k: v for k, v in dict(pv, **lock, polar=polar).items() if k in known},
-                               namespace=namespace))
+                               namespace=namespace, realtime=True))
     return specs
 
 
