@@ -215,11 +215,12 @@ def test_realtime_runs_the_timed_nodes_at_fifo_priority_and_the_observers_as_bef
             os.killpg(proc.pid, signal.SIGKILL)
     assert proc.returncode == 130, err
     assert TIMED_NODES | {"bag_recorder"} <= set(policies), sorted(policies)
-    want = {(os.SCHED_FIFO, 10)} if permitted else {(os.SCHED_OTHER, 0)}
+    # every thread at FIFO 10, and the guard (sail_msgs_py.rtguard) one above them
+    want = {(os.SCHED_FIFO, 10), (os.SCHED_FIFO, 11)} if permitted else {(os.SCHED_OTHER, 0)}
     assert {n: p for n, p in policies.items() if n in TIMED_NODES} == dict.fromkeys(TIMED_NODES, want)
     assert policies["bag_recorder"] == {(os.SCHED_OTHER, 0)}
     rt = json.loads((out / "summary.json").read_text())["engine_details"]["realtime"]
     assert rt["priority"] == 10
     assert set(rt["granted" if permitted else "refused"]) == TIMED_NODES
-    assert rt["refused" if permitted else "granted"] == []
+    assert rt["refused" if permitted else "granted"] == [] and rt["dropped"] == []
     assert ("warning: --realtime: SCHED_FIFO 10 was not permitted" in err) is not permitted

@@ -152,6 +152,14 @@ class GraphLaunch:
                 (granted if ok else refused).append(s.name)
         return {"priority": self.realtime_priority, "granted": granted, "refused": refused}
 
+    def realtime_dropped(self) -> list[str]:
+        """The ``realtime`` nodes whose guard dropped them to normal priority (they hogged a core; see
+        :mod:`sail_msgs_py.rtguard`), from their logs."""
+        from sail_msgs_py.rtguard import DROPPED_MARK
+
+        return [s.name for s in self.specs
+                if s.realtime and s.name in self.procs and DROPPED_MARK in self.procs[s.name].log_text()]
+
     def check_alive(self) -> None:
         """Raise :class:`NodeDiedError` for the first node that has exited."""
         for name, p in self.procs.items():

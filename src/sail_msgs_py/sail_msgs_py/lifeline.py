@@ -133,7 +133,8 @@ def _set_autogroup_nice(nice: int) -> bool:
 def raise_to_realtime(priority: int) -> str | None:
     """Run this process, and every thread it will start, under ``SCHED_FIFO`` at ``priority`` (1-99): it then
     runs as soon as it is ready, before any ordinary process, on whichever CPU is free. None when done, else
-    why not (the process goes on at its normal priority).
+    why not (the process goes on at its normal priority). The trampoline then starts the process's guard
+    (:mod:`sail_msgs_py.rtguard`), which drops it back to normal priority if it hogs a core.
 
     It needs root, ``CAP_SYS_NICE`` or an ``RLIMIT_RTPRIO`` of at least ``priority`` (``ulimit -r``; e.g. a
     line ``@realtime - rtprio 99`` in ``/etc/security/limits.conf``, as for ros2_control). Linux caps what
@@ -178,8 +179,9 @@ USAGE = """usage: python -m sail_msgs_py.lifeline --parent PID [--nice N | --rea
 
 Run MODULE as __main__ (like python -m), or exec PROGRAM, so that it gets SIGTERM when this
 process's parent dies; it stops at once if its parent is not (or no longer) PID. --nice N (0-19)
-runs it at a lower CPU priority; --realtime P (1-99) at real-time priority SCHED_FIFO P where the
-machine permits it (root, CAP_SYS_NICE or `ulimit -r` >= P), else at its normal priority with a note.
+runs it at a lower CPU priority; --realtime P (1-99, with -m only) at real-time priority SCHED_FIFO P
+where the machine permits it (root, CAP_SYS_NICE or `ulimit -r` >= P), else at its normal priority with
+a note; a process that then takes more than 90 % of a core for 10 s is dropped to normal priority.
 """
 PRIORITY_OPTIONS = {"--nice": MAX_NICE, "--realtime": MAX_RT_PRIORITY}
 
@@ -209,11 +211,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not die_with_parent(parent):
         print(f"lifeline: parent {parent} is gone; not starting {module or rest[0]}", file=sys.stderr)
         return 128 + int(DEATH_SIGNAL)
+    if chosen.get("--realtime") and module is None:
+        print(USAGE + "lifeline: error: --realtime runs a Python module (-m MODULE), whose guard lives in the "
+              "process (sail_msgs_py.rtguard); an exec'd program would have none", file=sys.stderr)
+        return 2
     lower_priority(chosen.get("--nice", 0))
     if chosen.get("--realtime"):
         why_not = raise_to_realtime(chosen["--realtime"])
         if why_not is not None:
             print(f"lifeline: real-time priority: {why_not}; running at normal priority", file=sys.stderr)
+        else:
+            from sail_msgs_py.rtguard import start_guard
+
+            start_guard(chosen["--realtime"])  # a thread that hogs a core drops the process to normal priority
     if module is None:
         try:
             os.execvp(rest[0], rest)

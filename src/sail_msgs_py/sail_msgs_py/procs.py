@@ -85,6 +85,9 @@ class NodeProcess:
                                "(0: none)")
         if nice and realtime_priority:
             raise ProcessError(f"{name}: nice {nice} and real-time priority {realtime_priority}: one or the other")
+        if realtime_priority and module is None:
+            raise ProcessError(f"{name}: real-time priority needs a Python module (its guard runs in the process: "
+                               f"sail_msgs_py.rtguard), not a program ({' '.join(argv)[:60]!r})")
         self.nice = nice
         self.realtime_priority = realtime_priority
         self._popen: subprocess.Popen[bytes] | None = None

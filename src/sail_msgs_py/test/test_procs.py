@@ -142,6 +142,9 @@ def test_lifeline_does_not_start_an_orphan_and_explains_its_arguments() -> None:
     res = subprocess.run([*lifeline, "--parent", "1", "--nice", "5", "--realtime", "5", "--", "true"],
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 2 and "--nice and --realtime: give one or the other" in res.stderr
+    res = subprocess.run([*lifeline, "--parent", str(os.getpid()), "--realtime", "5", "--", "true"],
+                         capture_output=True, text=True, timeout=60)
+    assert res.returncode == 2 and "--realtime runs a Python module (-m MODULE)" in res.stderr
     res = subprocess.run([*lifeline, "--help"], capture_output=True, text=True, timeout=60)
     assert res.returncode == 0 and "SIGTERM" in res.stdout
 
@@ -219,18 +222,28 @@ def _rt_permitted(priority: int) -> bool:
     return os.geteuid() == 0 or soft == resource.RLIM_INFINITY or soft >= priority
 
 
+def _module_env(tmp_path: Path, name: str, code: str) -> dict[str, str]:
+    """An environment in which ``python -m name`` runs ``code`` (written to ``tmp_path/name.py``)."""
+    (tmp_path / f"{name}.py").write_text(code)
+    env = ros_env()
+    env["PYTHONPATH"] = os.pathsep.join([str(tmp_path), env.get("PYTHONPATH", "")])
+    return env
+
+
 @pytest.mark.skipif(not hasattr(os, "sched_setscheduler"), reason="no real-time scheduling API (not Linux)")
 def test_a_process_started_at_realtime_priority_runs_every_thread_there(tmp_path: Path) -> None:
     """Where the machine permits it (root here in CI), the child and every thread it starts run under
     SCHED_FIFO at the priority asked, and scheduling() says so; where it does not, the child runs anyway, at
     normal priority, and its log says why."""
+    env = _module_env(tmp_path, "rt_report", RT_REPORT)
     with ProcessGroup(tmp_path) as group:
-        rt = group.start_exe("rt", [sys.executable, "-c", RT_REPORT], realtime_priority=5)
-        plain = group.start_exe("plain", [sys.executable, "-c", RT_REPORT])
+        rt = group.start_python("rt", "rt_report", [], env=env, realtime_priority=5)
+        plain = group.start_python("plain", "rt_report", [], env=env)
         for p in (rt, plain):
             p.wait_for_log(r"main \d+ \d+ thread \d+ \d+", 60)
         got_rt, got_plain = rt.scheduling(), plain.scheduling()
     fifo, other = str(os.SCHED_FIFO), str(os.SCHED_OTHER)
+
     def report(p: NodeProcess) -> list[str]:
         return next(line for line in p.log_text().splitlines() if line.startswith("main ")).split()
 
@@ -248,23 +261,59 @@ def test_a_process_started_at_realtime_priority_runs_every_thread_there(tmp_path
     with pytest.raises(ProcessError, match="real-time priority 100 is outside 1-99"):
         NodeProcess("bad", ["true"], tmp_path / "bad.log", realtime_priority=100)
     with pytest.raises(ProcessError, match="nice 5 and real-time priority 5: one or the other"):
-        NodeProcess("bad", ["true"], tmp_path / "bad.log", nice=5, realtime_priority=5)
+        NodeProcess("bad", ["true"], tmp_path / "bad.log", module="x", nice=5, realtime_priority=5)
+    with pytest.raises(ProcessError, match="real-time priority needs a Python module"):
+        NodeProcess("bad", ["true"], tmp_path / "bad.log", realtime_priority=5)
+
+
+SPINNER = (
+    "import os, threading, time\n"
+    "def spin():\n"
+    "    while True:\n"
+    "        pass\n"
+    "threading.Thread(target=spin, daemon=True).start()\n"
+    "t0 = time.monotonic()\n"
+    "print('spinning at', os.sched_getscheduler(0), flush=True)\n"
+    "while os.sched_getscheduler(0) == os.SCHED_FIFO and time.monotonic() - t0 < 40:\n"
+    "    time.sleep(0.2)\n"
+    "print('policy', os.sched_getscheduler(0), 'after', round(time.monotonic() - t0), 's', flush=True)\n"
+)
+
+
+@pytest.mark.solo  # a real-time thread spins on one core for a few seconds: not beside other tests
+@pytest.mark.skipif(not hasattr(os, "sched_setscheduler") or not _rt_permitted(5),
+                    reason="needs real-time scheduling permitted (root, CAP_SYS_NICE or ulimit -r >= 5)")
+def test_a_realtime_process_that_hogs_a_core_is_dropped_to_normal_priority(tmp_path: Path) -> None:
+    """A SCHED_FIFO thread that spins would starve every ordinary process on its core: the guard drops the
+    whole process to SCHED_OTHER after 10 checks (10 s) above 90 % of a core, says so in the log, and the
+    process goes on."""
+    from sail_msgs_py.rtguard import DROPPED_MARK
+
+    env = _module_env(tmp_path, "spinner", SPINNER)
+    with ProcessGroup(tmp_path) as group:
+        p = group.start_python("spinner", "spinner", [], env=env, realtime_priority=5)
+        m = p.wait_for_log(r"policy (\d+) after (\d+) s", 60)
+    assert m.group(1) == str(os.SCHED_OTHER), p.log_text()
+    assert 10 <= int(m.group(2)) < 40, p.log_text()  # not before ten checks, long before the program gives up
+    assert f"spinning at {os.SCHED_FIFO}" in p.log_text()
+    assert f"lifeline: {DROPPED_MARK}: the process used" in p.log_text()
 
 
 @pytest.mark.skipif(shutil.which("setpriv") is None or os.geteuid() != 0,
                     reason="needs root and setpriv (util-linux) to start a child without CAP_SYS_NICE")
-def test_a_refused_realtime_priority_is_explained_and_the_program_still_runs() -> None:
+def test_a_refused_realtime_priority_is_explained_and_the_program_still_runs(tmp_path: Path) -> None:
     """A child without CAP_SYS_NICE and with RLIMIT_RTPRIO 0 (an ordinary user's default) is refused
-    SCHED_FIFO: the lifeline says why, names the limit, and runs the program at normal priority."""
+    SCHED_FIFO: the lifeline says why, names the limit, and runs the module at normal priority."""
+    env = _module_env(tmp_path, "policy", "import os\nprint('policy', os.sched_getscheduler(0))\n")
     code = (
-        "import os, subprocess, sys\n"
+        "import os, resource, subprocess, sys\n"
         "r = subprocess.run(['setpriv', '--bounding-set=-sys_nice', '--inh-caps=-sys_nice', sys.executable, '-m',\n"
-        "    'sail_msgs_py.lifeline', '--parent', str(os.getpid()), '--realtime', '7', '--', sys.executable, '-c',\n"
-        "    'import os; print(\"policy\", os.sched_getscheduler(0))'], capture_output=True, text=True,\n"
-        "    preexec_fn=lambda: __import__('resource').setrlimit(__import__('resource').RLIMIT_RTPRIO, (0, 0)))\n"
+        "    'sail_msgs_py.lifeline', '--parent', str(os.getpid()), '--realtime', '7', '-m', 'policy'],\n"
+        "    capture_output=True, text=True,\n"
+        "    preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_RTPRIO, (0, 0)))\n"
         "print(r.returncode, r.stdout.strip(), '|', r.stderr.strip())\n"
     )
-    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=env)
     assert res.returncode == 0, res.stderr
     out = res.stdout
     assert out.startswith(f"0 policy {os.SCHED_OTHER} |"), out

@@ -235,6 +235,8 @@ def _run(world: Any, out: Path, specs: list[NodeSpec], extra: list[NodeSpec], op
         events.close()
     wall = time.monotonic() - t_wall0
     summary = _summary(world, monitor, sim_end_s, graph, codes, bag_dir, died, interrupted)
+    if realtime is not None:
+        realtime["dropped"] = launch.realtime_dropped()  # the guard's verdicts, written as the nodes ran
     summary["engine_details"]["realtime"] = realtime
     summary["engine_details"]["overruns"] = node_overruns(launch.run_dir / "logs")  # written as the nodes stopped
     write_summary(out / "summary.json", summary)
