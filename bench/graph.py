@@ -137,7 +137,8 @@ def realtime_line(report: dict[str, Any] | None) -> str:
         return "priority: normal (--no-realtime)"
     n = len(report["granted"]) + len(report["refused"])
     line = f"priority: SCHED_FIFO {report['priority']} for {len(report['granted'])} of {n} nodes"
-    return line + (f" (refused: {', '.join(report['refused'])})" if report["refused"] else "")
+    line += f" (refused: {', '.join(report['refused'])})" if report["refused"] else ""
+    return line + (f"; dropped by the guard: {', '.join(report['dropped'])}" if report.get("dropped") else "")
 
 
 def free_port() -> int:
