@@ -3,15 +3,15 @@
 :class:`sail_msgs_py.procs.NodeProcess` starts every child through this trampoline::
 
     python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -m MODULE ARGS...   # as __main__
-    python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -- PROGRAM ARGS...  # exec PROGRAM
+    python -m sail_msgs_py.lifeline --parent PID [--nice N] -- PROGRAM ARGS...  # exec PROGRAM
 
 It runs in the child after ``exec``, as an ordinary process with one thread, and:
 
 1. asks the kernel to send it SIGTERM when its parent dies (Linux ``prctl(PR_SET_PDEATHSIG)``);
 2. checks that the parent is still ``PID`` (it may have died before step 1) and otherwise stops at once;
 3. sets its CPU priority, if asked: lower (``--nice N``, :func:`lower_priority`) or real-time
-   (``--realtime P``, :func:`raise_to_realtime`), before any thread exists, so that every thread of the
-   program has it;
+   (``--realtime P``, :func:`raise_to_realtime`, modules only, with the guard of
+   :mod:`sail_msgs_py.rtguard`), before any thread exists, so that every thread of the program has it;
 4. runs ``MODULE`` as ``__main__`` (as ``python -m`` does) or ``exec``s ``PROGRAM`` (the death signal is
    kept across ``execve``).
 
@@ -67,6 +67,8 @@ def trampoline_argv(parent_pid: int, module: str | None, argv: Sequence[str], ni
         raise ValueError(f"real-time priority {realtime_priority} is outside 1-{MAX_RT_PRIORITY} (0: none)")
     if nice and realtime_priority:
         raise ValueError(f"nice {nice} and real-time priority {realtime_priority}: a process gets one or the other")
+    if realtime_priority and module is None:
+        raise ValueError("a real-time priority needs a module: its guard (sail_msgs_py.rtguard) runs in the process")
     head = [sys.executable, "-m", __name__, "--parent", str(parent_pid)]
     if nice:
         head += ["--nice", str(nice)]
@@ -175,7 +177,7 @@ def die_with_parent(parent_pid: int) -> bool:
 
 
 USAGE = """usage: python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -m MODULE [ARGS...]
-       python -m sail_msgs_py.lifeline --parent PID [--nice N | --realtime P] -- PROGRAM [ARGS...]
+       python -m sail_msgs_py.lifeline --parent PID [--nice N] -- PROGRAM [ARGS...]
 
 Run MODULE as __main__ (like python -m), or exec PROGRAM, so that it gets SIGTERM when this
 process's parent dies; it stops at once if its parent is not (or no longer) PID. --nice N (0-19)
@@ -208,13 +210,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     parent, module = int(args[1]), (args[3] if args[2] == "-m" else None)
     rest = args[4:] if module is not None else args[3:]
-    if not die_with_parent(parent):
-        print(f"lifeline: parent {parent} is gone; not starting {module or rest[0]}", file=sys.stderr)
-        return 128 + int(DEATH_SIGNAL)
     if chosen.get("--realtime") and module is None:
         print(USAGE + "lifeline: error: --realtime runs a Python module (-m MODULE), whose guard lives in the "
               "process (sail_msgs_py.rtguard); an exec'd program would have none", file=sys.stderr)
         return 2
+    if not die_with_parent(parent):
+        print(f"lifeline: parent {parent} is gone; not starting {module or rest[0]}", file=sys.stderr)
+        return 128 + int(DEATH_SIGNAL)
     lower_priority(chosen.get("--nice", 0))
     if chosen.get("--realtime"):
         why_not = raise_to_realtime(chosen["--realtime"])
