@@ -194,6 +194,7 @@ def _thread_policies(pid: int) -> set[tuple[int, int]]:
     return out
 
 
+@pytest.mark.solo  # real-time nodes come before every other test's processes: not beside them
 @pytest.mark.skipif(not hasattr(os, "sched_getscheduler"), reason="no real-time scheduling API (not Linux)")
 def test_realtime_runs_the_timed_nodes_at_fifo_priority_and_the_observers_as_before(tmp_path: Path) -> None:
     """``--realtime``: every thread of the simulator, the sensor emulators and the pilot nodes runs under
