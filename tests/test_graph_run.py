@@ -21,6 +21,7 @@ import pytest
 from sail_bringup.engine.inprocess import run_inprocess
 from sail_bringup.engine.registry import RunOptions
 from sail_bringup.graph.run import GraphOptions, run_graph
+from sail_bringup.graph.specs import PILOT_NODES, SENSOR_NODES
 from sail_bringup.mission import load_mission
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -121,6 +122,11 @@ def _exited(pid: int) -> bool:
         return True
 
 
+def _node_arg(argv: list[bytes]) -> str | None:
+    """The node name a process was given (``-r __node:=NAME``), or None."""
+    return next((a.decode().removeprefix("__node:=") for a in argv if a.startswith(b"__node:=")), None)
+
+
 def _where(pid: int, run_dir: Path) -> str:
     """Which node ``pid`` is, what each of its threads waits in (kernel wchan), and its log's last lines."""
     try:
@@ -129,8 +135,8 @@ def _where(pid: int, run_dir: Path) -> str:
         waits = [f"{(t / 'comm').read_text().strip()}:{(t / 'wchan').read_text().strip() or '-'}" for t in threads]
     except OSError as exc:
         return f"{pid}: gone while looked at ({exc})"
-    node = next((a.decode() for a in argv if a.startswith(b"__node:=")), " ".join(a.decode() for a in argv[:6]))
-    log = run_dir / "logs" / (node.removeprefix("__node:=") + ".log")
+    node = _node_arg(argv) or " ".join(a.decode() for a in argv[:6])
+    log = run_dir / "logs" / f"{node}.log"
     tail = log.read_text(errors="replace").splitlines()[-5:] if log.is_file() else []
     return f"{pid} {node}: threads {', '.join(waits)}; log tail: {tail}"
 
@@ -175,13 +181,11 @@ def test_sigterm_stops_the_run_like_ctrl_c(tmp_path: Path) -> None:
     assert (out / "bag" / "metadata.yaml").is_file(), "the bag must be finalised"
 
 
-TIMED_NODES = {"sim_node", "gps_node", "wind_vane_node", "imu_node", "water_speed_node", "guidance_node",
-               "heading_controller_node", "sail_controller_node"}
+TIMED_NODES = {"sim_node", *SENSOR_NODES.values(), *PILOT_NODES}
 
 
 def _node_name(pid: int) -> str:
-    argv = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
-    return next(a.decode().removeprefix("__node:=") for a in argv if a.startswith(b"__node:="))
+    return _node_arg(Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")) or str(pid)
 
 
 def _thread_policies(pid: int) -> set[tuple[int, int]]:
