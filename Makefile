@@ -7,12 +7,19 @@ PACKAGES := sail_msgs_py sail_sim sail_pilot sail_drivers sail_bringup
 STAMP := $(VENV)/.sailbot-setup
 REQUIREMENTS := requirements.txt requirements-optional.txt
 SETUP_INPUTS := $(REQUIREMENTS) constraints.txt $(foreach p,$(PACKAGES),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/package.xml)
+KERNEL_SOURCES := $(wildcard src/sail_sim/sail_sim/*.py src/sail_sim/sail_sim/vpp/fast.py src/sail_sim/sail_sim/fields/grid.py src/sail_sim/sail_sim/aot/*.py)
+AOT_STAMP := src/sail_sim/sail_sim/aot/manifest.json
 PYTEST_ARGS ?=
 JOBS ?= 2
 
 .PHONY: setup test lint typecheck unit run doctor bench freeze clean
 
-setup: $(STAMP)
+setup: $(STAMP) $(AOT_STAMP)
+
+# The physics kernels compiled ahead of time (numba.pycc), so that a command starts without numba;
+# rebuilt when a kernel source changes (until then every kernel runs through numba's JIT, same results).
+$(AOT_STAMP): $(STAMP) $(KERNEL_SOURCES)
+	$(PY) -m sail_sim.aot.build
 
 $(STAMP): $(SETUP_INPUTS)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -56,4 +63,4 @@ freeze: setup
 	$(PY) tools/freeze.py --out constraints.txt
 
 clean:
-	rm -rf $(VENV) build install log .pytest_cache .ruff_cache
+	rm -rf $(VENV) build install log .pytest_cache .ruff_cache src/sail_sim/sail_sim/aot/_kernels*.so $(AOT_STAMP)

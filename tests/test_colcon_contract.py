@@ -111,10 +111,12 @@ def test_the_install_runs_from_anywhere(colcon_install: Path, tmp_path: Path) ->
     elsewhere.mkdir()
     assert REPO not in elsewhere.resolve().parents
     where = subprocess.run([sys.executable, "-c", "import sail_sim, sail_msgs_py.paths as p; "
-                            "print(sail_sim.__file__); print(p.config_dir())"],
+                            "from sail_sim.aot import loader; "
+                            "print(sail_sim.__file__); print(p.config_dir()); print(loader.in_use())"],
                            cwd=elsewhere, env=env, capture_output=True, text=True, timeout=60)
     assert where.returncode == 0, where.stderr
-    code_file, config = where.stdout.split()
+    code_file, config, aot = where.stdout.split()
+    assert aot == "True", "the install lacks the ahead-of-time kernels `make setup` built (package_data)"
     assert Path(code_file).is_relative_to(colcon_install), f"imports the checkout, not the install: {code_file}"
     assert Path(config) == share
 

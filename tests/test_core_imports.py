@@ -48,6 +48,11 @@ CORE_MODULES = [
     "sail_sim.nodes.sim_params",
     "sail_sim.env_config",
     "sail_sim.divergence",
+    "sail_sim.jit",
+    "sail_sim.aot",
+    "sail_sim.aot.loader",
+    "sail_sim.aot.workload",
+    "sail_sim.aot.build",
     "sail_pilot.nodes.pilot_params",
     # sail_sim met-ocean field files
     "sail_sim.fields",

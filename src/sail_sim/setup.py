@@ -8,7 +8,8 @@ setup(
     name=PACKAGE,
     version="0.1.0",
     packages=find_packages(exclude=["test", "test.*"]),
-    package_data={PACKAGE: ["data/*.json"]},
+    # the ahead-of-time kernels, when `make setup` built them in the source tree (a colcon install uses them)
+    package_data={PACKAGE: ["data/*.json", "aot/_kernels*.so", "aot/manifest.json"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),

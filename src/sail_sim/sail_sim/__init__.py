@@ -16,6 +16,8 @@ Core modules (importable without rclpy):
 - :mod:`sail_sim.forces`      -- pure functions for the VPP: body forces and derivatives without integrating
 - :mod:`sail_sim.simulator`   -- the Simulator facade used by nodes, the engine and the VPP
 - :mod:`sail_sim.kernel_cache` -- keeps numba's on-disk cache consistent across the kernel modules
+- :mod:`sail_sim.jit`         -- the kernels' ``njit``: the ahead-of-time build when it serves a call, else numba
+- :mod:`sail_sim.aot`         -- that build (``python -m sail_sim.aot.build``, run by ``make setup``)
 
 Sensor emulation lives in :mod:`sail_sim.sensors`, ROS nodes in :mod:`sail_sim.nodes`.
 """

@@ -17,11 +17,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
 from sail_sim.divergence import first_out_of_bounds
 from sail_sim.integrator import rk4_step
+from sail_sim.jit import njit
 from sail_sim.model import P_REEF, P_SET
 from sail_sim.observables import batch_outputs
 from sail_sim.wind import apply_gust

@@ -34,9 +34,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
+from sail_sim.jit import njit
 from sail_sim.tables import lerp_table
 
 kernel_cache.ensure_fresh()

@@ -25,12 +25,12 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
 from sail_sim import model as m
 from sail_sim.env_config import MAX_CURRENT_MPS, MAX_WAVE_HEIGHT_M, MAX_WIND_MPS
 from sail_sim.errors import SimulatorError
+from sail_sim.jit import njit
 
 MAX_POSITION_M = 1.0e7
 """Largest distance from the map origin along east or north, m."""

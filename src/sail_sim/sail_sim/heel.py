@@ -16,10 +16,9 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from sail_sim import kernel_cache
 from sail_sim.hull import G_MPS2
+from sail_sim.jit import njit
 
 kernel_cache.ensure_fresh()
 

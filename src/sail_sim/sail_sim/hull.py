@@ -22,9 +22,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
+from sail_sim.jit import njit
 
 kernel_cache.ensure_fresh()
 

@@ -20,9 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
+from sail_sim.jit import njit
 from sail_sim.model import NF, NX, P_HEEL, P_RMAX, P_RRATE, P_SMAX, controls, deriv_one, wave_depth_factors
 
 kernel_cache.ensure_fresh()

@@ -16,7 +16,7 @@ import os
 from pathlib import Path
 
 KERNEL_MODULES = ("tables", "wing", "hull", "heel", "sail", "waves", "delft", "sailplan", "model", "integrator",
-                  "wind", "divergence", "advance", "observables", "vpp/fast")
+                  "wind", "divergence", "advance", "observables", "vpp/fast", "fields/grid")
 """Every module with numba kernels (paths below sail_sim, no suffix): numba's own cache checks only a function's
 file, not the kernels it inlines from other modules, so a change in any of these drops every cached kernel."""
 _HERE = Path(__file__).resolve().parent
@@ -32,7 +32,7 @@ def sources_digest(src_dir: Path = _HERE) -> str:
 
 
 def _cache_dirs(src_dir: Path) -> list[Path]:
-    dirs = [src_dir / "__pycache__", src_dir / "vpp" / "__pycache__"]
+    dirs = [src_dir / "__pycache__", src_dir / "vpp" / "__pycache__", src_dir / "fields" / "__pycache__"]
     env = os.environ.get("NUMBA_CACHE_DIR")
     if env:
         root = Path(env)

@@ -35,12 +35,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
 from sail_sim.delft import TABLE_LEN, heel_factor, table_lookup
 from sail_sim.heel import righting_moment_nm
 from sail_sim.hull import G_MPS2, GAUSS_W, GAUSS_X, crossflow_strip, resistance_n
+from sail_sim.jit import njit
 from sail_sim.sail import apparent_wind_at_ce, boom_angle_rad
 from sail_sim.sailplan import N_AWA, N_SETS, set_force
 from sail_sim.wing import wing_force_cs

@@ -61,9 +61,9 @@ import math
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
+from sail_sim.jit import njit
 from sail_sim.tables import lerp_table
 
 kernel_cache.ensure_fresh()

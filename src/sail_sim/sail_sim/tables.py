@@ -7,9 +7,9 @@ sail-set coefficient tables (:mod:`sail_sim.sailplan`, on the apparent wind angl
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
+from sail_sim.jit import njit
 
 kernel_cache.ensure_fresh()
 

@@ -20,10 +20,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
 from sail_sim.hull import G_MPS2
+from sail_sim.jit import njit
 
 kernel_cache.ensure_fresh()
 

@@ -28,11 +28,11 @@ from pathlib import Path
 from typing import Protocol
 
 import numpy as np
-from numba import njit
 
 from sail_msgs_py.frames import wind_from_deg_to_enu
 from sail_sim.env_config import WIND_SPEED
 from sail_sim.errors import EnvironmentConfigError
+from sail_sim.jit import njit
 
 CHUNK = 4096
 """Grid points drawn at a time by :class:`GaussMarkovGusts`."""

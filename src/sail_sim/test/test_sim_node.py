@@ -66,6 +66,10 @@ def test_paused_start_then_run_and_rudder_turns_to_port(node_procs: ProcessGroup
         probe.spin_for(1.0)
         assert msgconv.stamp_to_s(clocks[-1].clock) == held >= stamp
         probe.close()
+    # the node ran its physics on the ahead-of-time kernels (sail_sim.aot): numba never came in
+    assert sim.pid is not None
+    maps = Path(f"/proc/{sim.pid}/maps").read_text()
+    assert "/numba/" not in maps and "llvmlite" not in maps, "sim_node imported numba"
 
 
 def test_unknown_boat_is_refused(node_procs: ProcessGroup) -> None:

@@ -21,10 +21,10 @@ from dataclasses import dataclass
 from typing import cast
 
 import numpy as np
-from numba import njit
 
 from sail_msgs_py.geo import Model, enu_to_latlon
 from sail_sim.fields.errors import OutOfDomainError
+from sail_sim.jit import njit
 
 OUTSIDE_TABLE = -1
 OUTSIDE_TIME = -2

@@ -15,10 +15,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from sail_sim import kernel_cache
 from sail_sim import model as m
+from sail_sim.jit import njit
 from sail_sim.params import ModelParams
 
 kernel_cache.ensure_fresh()
