@@ -59,6 +59,14 @@ def test_doctor_passes() -> None:
     assert res.returncode == 0, res.stdout + res.stderr
     assert "FAIL" not in res.stdout
     assert "PASS  pub/sub self-test" in res.stdout
+    assert "PASS  physics kernels" in res.stdout and "ahead-of-time build in use" in res.stdout
+
+
+def test_doctor_warns_when_the_kernels_run_through_numbas_jit() -> None:
+    res = run_cli("doctor", "--skip-selftest", env={**os.environ, "SAILBOT_AOT": "0"})
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "WARN  physics kernels" in res.stdout and "SAILBOT_AOT=0" in res.stdout
+    assert "fix: run `make setup`" in res.stdout
 
 
 def test_doctor_fails_with_discovery_off_and_says_how_to_fix() -> None:

@@ -130,6 +130,16 @@ def check_ament_index() -> Check:
     return Check("ament index", "PASS", f"all five sailbot packages registered ({os.environ['AMENT_PREFIX_PATH']})")
 
 
+def check_kernels() -> Check:
+    """The ahead-of-time physics kernels (sail_sim.aot): WARN when stale or missing (numba's JIT runs instead)."""
+    from sail_sim.aot import loader
+
+    if loader.in_use():
+        return Check("physics kernels", "PASS", loader.status())
+    return Check("physics kernels", "WARN", loader.status() + "; commands start about 1 s slower (numba's JIT)",
+                 "run `make setup` (or `.venv/bin/python -m sail_sim.aot.build`)")
+
+
 def check_pty() -> Check:
     try:
         master, slave = os.openpty()
@@ -173,7 +183,7 @@ def check_selftest(timeout_s: float) -> Check:
 def run(args: argparse.Namespace) -> int:
     checks: list[Callable[[], Check]] = [
         check_python, check_rclpy, check_rmw, check_discovery, check_domain,
-        check_python_deps, check_ament_index, check_pty,
+        check_python_deps, check_ament_index, check_kernels, check_pty,
     ]
     if not args.skip_selftest:
         checks.append(lambda: check_selftest(args.timeout))
