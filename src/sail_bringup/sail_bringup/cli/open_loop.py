@@ -155,22 +155,27 @@ def run(args: argparse.Namespace) -> int:
     rec_t = np.empty(min(n, CHUNK_STEPS))
     rec = np.empty((rec_t.size, 1, ob.NO))
 
-    def emit(f: object, k: int, t: float, o: np.ndarray) -> None:
-        vals = [t, *o[cols].tolist()]
-        f.write(_ROW % tuple(vals))  # type: ignore[attr-defined]
+    def keep(k: int, vals: list[float]) -> None:
         if k % keep_every == 0 or k == n:
             rows.append(dict(zip(CSV_COLUMNS, vals, strict=True)))
 
     with out.open("w", newline="", encoding="utf-8") as f:
         csv.writer(f).writerow(CSV_COLUMNS)
-        emit(f, 0, sim.t_s, sim.outputs_array()[0])
+        first = [sim.t_s, *sim.outputs_array()[0][cols].tolist()]
+        f.write(_ROW % tuple(first))
+        keep(0, first)
         with tqdm(total=n, desc="open-loop", unit="step", disable=n < 20000, leave=False) as bar:
             k = 0
             while k < n:
                 m = min(CHUNK_STEPS, n - k)
                 done = sim.advance(m, rudder, sheet, (rec_t, rec))
-                for j in range(done):
-                    emit(f, k + j + 1, float(rec_t[j]), rec[j, 0])
+                # a chunk's rows formatted at once (the same format, so the same bytes)
+                block = np.column_stack((rec_t[:done], rec[:done, 0][:, cols])).tolist()
+                f.write("".join([_ROW % tuple(r) for r in block]))
+                for j in range(-(k + 1) % keep_every, done, keep_every):
+                    keep(k + j + 1, block[j])
+                if k + done == n and n % keep_every:
+                    keep(n, block[done - 1])
                 k += done
                 bar.update(done)
                 if done < m:  # the state left the divergence bounds: say when and why, exit 2
