@@ -32,6 +32,7 @@ import time
 from typing import Any
 
 from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
 from rclpy.node import Node
 
 from sail_msgs_py import msgconv, topics, wire
@@ -59,6 +60,11 @@ def next_clock_s(t_s: float, period_s: float, phase_s: float) -> float:
     of slack for a ``t_s`` summed from steps (with ``phase_s`` 0 and ``t_s`` on the grid: ``t_s + period_s``)."""
     k = math.floor((t_s - phase_s) / period_s + 1e-9) + 1
     return k * period_s + phase_s
+
+
+STOP_ACK_TIMEOUT_S = 3.0
+"""How long :meth:`SimNode._stop` waits for the readers of ``/sim/stopped`` to acknowledge the reason, s."""
+
 
 class SimNode(Node):
     """See the module docstring."""
@@ -316,6 +322,11 @@ class SimNode(Node):
         self.paused = True
         self.get_logger().error(f"simulation stopped at t = {self.sim.t_s:.3f} s: {exc}")
         self.pub_stopped.publish(msgconv.stopped_msg(self.sim.t_s, self.stop_reason))
+        # The launcher stops the graph when its monitor reads this, and the recorder after this node: wait
+        # until every reader (the recorder's included) holds the reason, so that the bag has it too.
+        if not self.pub_stopped.wait_for_all_acked(Duration(seconds=STOP_ACK_TIMEOUT_S)):
+            self.get_logger().warning(f"not every reader of {topics.SIM_STOPPED.name} acknowledged the stop "
+                                      f"within {STOP_ACK_TIMEOUT_S} s")
 
     def _publish_clock(self) -> None:
         t = self.sim.t_s
