@@ -1,6 +1,7 @@
 """Benchmark of the sail_sim physics core: prints figures and ratios against the goals (never asserts).
 
-- start-up: numba compile time of the kernels, cold (empty cache) and warm (cache=True);
+- start-up (import, first step, outputs): on the ahead-of-time kernels (:mod:`sail_sim.aot`), and on
+  numba's JIT with a cold (empty) and a warm cache;
 - one boat, all forces on (gusts, current, waves, heel), dt 0.05 s: microseconds per
   ``Simulator.step`` and the real-time factor (goal: >= 2,000x, i.e. <= 25 us/step);
 - N boats in one batch (default 1,000): boat-steps per second (goal: >= 2e6, issue 18), through
@@ -17,6 +18,7 @@ is shared: the CPU-time figures are less sensitive to other load than the wall-c
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import subprocess
 import sys
@@ -41,8 +43,9 @@ STARTUP = (
 )
 
 
-def startup_s(cache_dir: str | None) -> float:
+def startup_s(cache_dir: str | None, aot: bool = False) -> float:
     env = dict(os.environ)
+    env["SAILBOT_AOT"] = "1" if aot else "0"
     if cache_dir is not None:
         env["NUMBA_CACHE_DIR"] = cache_dir
     res = subprocess.run([sys.executable, "-c", STARTUP], capture_output=True, text=True, env=env, check=True)
@@ -84,7 +87,11 @@ def main() -> int:
         with tempfile.TemporaryDirectory(prefix="sailbot-numba-") as tmp:
             cold = startup_s(tmp)
             warm = startup_s(tmp)
-        print(f"  start-up (import + first step): cold cache {cold:.1f} s (numba compile), warm cache {warm:.2f} s")
+        from sail_sim.aot import loader
+
+        aot = min(startup_s(None, aot=True) for _ in range(3)) if loader.in_use() else math.nan
+        print(f"  start-up (import + first step + outputs): ahead-of-time kernels {aot:.2f} s "
+              f"({loader.status()}); numba's JIT: cold cache {cold:.1f} s (compile), warm cache {warm:.2f} s")
 
     boat = load_boat("first_class_8")
     sim = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=1, dt_s=0.05)
