@@ -6,7 +6,7 @@
   ``Simulator.step`` and the real-time factor (goal: >= 2,000x, i.e. <= 25 us/step);
 - N boats in one batch (default 1,000): boat-steps per second (goal: >= 2e6, issue 18), through
   ``Simulator.step``, through ``Simulator.advance`` (many steps in one compiled call) and through the
-  bare RK4 kernel;
+  bare RK4 kernel; and through ``Simulator.advance`` with the batch on every core (``threads``);
 - the fraction of the limit: the kernel's CPU cost per boat-step against the cost of its arithmetic
   (``bench/arith.py``: the FP operations and math calls of one evaluation in the compiled IR, at what
   they cost on this machine, times 4 RK4 stages).
@@ -143,6 +143,22 @@ def main() -> int:
     print(f"  {n} boats: {n / ((time.perf_counter() - t0) / k):10.3g} boat-steps/s wall, {bs:.3g} CPU "
           f"(Simulator.advance, 20 steps a call, all forces; goal >= {GOAL_BOAT_STEPS:.0e}: ratio "
           f"{bs / GOAL_BOAT_STEPS:.2f}, {'met' if bs >= GOAL_BOAT_STEPS else 'NOT met'})")
+    adv_wall = (time.perf_counter() - t0) / k
+    threads = os.cpu_count() or 1
+    if threads > 1:  # the same batch on every core (Simulator(threads=...), numba's parallel=True; same bits)
+        par = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=n, dt_s=0.05, threads=threads)
+        par.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)
+        t1 = time.perf_counter()
+        par.advance(2, rud, she)
+        first_s = time.perf_counter() - t1
+        k, c0, t0 = 0, time.process_time(), time.perf_counter()
+        while time.perf_counter() - t0 < args.seconds:
+            k += par.advance(20, rud, she)
+        p_wall, p_cpu = (time.perf_counter() - t0) / k, (time.process_time() - c0) / k
+        print(f"  {n} boats on {threads} threads: {n / p_wall:10.3g} boat-steps/s wall ({adv_wall / p_wall:.2f}x "
+              f"the 1 thread's wall), {n / p_cpu:.3g} per CPU second (Simulator(threads={threads}).advance; "
+              f"goal ratio {n / p_wall / GOAL_BOAT_STEPS:.2f} in wall time; first call {first_s:.1f} s: numba "
+              f"import and its cache, or the compilation when cold)")
     one = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=1, dt_s=0.05)
     one.reset(u_mps=2.0)
     one.advance(2, 0.05, 0.6)

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from sail_sim import kernel_cache
-from sail_sim.jit import njit
+from sail_sim.jit import njit, prange
 from sail_sim.model import NF, NX, P_HEEL, P_RMAX, P_RRATE, P_SMAX, controls, deriv_one, wave_depth_factors
 
 kernel_cache.ensure_fresh()
@@ -87,11 +87,12 @@ def rk4_step(state: np.ndarray, rudder: np.ndarray, rudder_cmd: np.ndarray, shee
     ``rudder`` (N,) is the actual rudder angle (updated in place), ``rudder_cmd`` and
     ``sheet_cmd`` (N,) the commands, ``sheet`` (N,) receives the saturated sheet limit;
     ``wind`` and ``current`` (N, 2) are ENU velocities (m/s); ``wave`` the wave vector;
-    ``scratch`` (N, SCRATCH) work space.
+    ``scratch`` (N, SCRATCH) work space. The boats are independent: the loop over them is a
+    :func:`sail_sim.jit.prange`, threaded in the kernel's ``"threads"`` variant (the same bits per boat).
     """
     actuate(rudder, rudder_cmd, sheet_cmd, sheet, dt, P)
     heel_on = P[P_HEEL] > 0.5
     wdf = wave_depth_factors(wave, P)
-    for i in range(state.shape[0]):
+    for i in prange(state.shape[0]):
         _rk4_one(state[i], scratch[i], rudder[i], sheet[i], wind[i, 0], wind[i, 1], current[i, 0],
                  current[i, 1], wave, wdf, t, dt, P, heel_on)

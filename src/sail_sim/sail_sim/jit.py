@@ -17,6 +17,10 @@ each kernel against a copy of its module's globals in which the kernels are thei
 kernels calling kernels (and ``inline="always"``) compile exactly as with plain ``numba.njit``. A
 :class:`Kernel` reaching numba's typing from elsewhere (a helper jitted in a test or a bench) types as
 its dispatcher.
+
+A kernel whose loop over boats is written with :func:`prange` has a threaded twin,
+``kernel.variant("threads", parallel=True)``: the same source compiled by numba with ``parallel=True``
+(JIT only, cached apart under its own name); each boat's arithmetic is the same, so are its bits.
 """
 
 from __future__ import annotations
@@ -37,6 +41,12 @@ _recording: dict[str, dict[tuple[Any, ...], int]] | None = None
 _depth = 0
 
 
+def prange(*args: int) -> range:
+    """``range`` in Python and in a serial compilation; numba's ``prange`` where a kernel compiles with
+    ``parallel=True`` (:meth:`Kernel.variant`). For loops whose iterations are independent (one boat each)."""
+    return range(*args)
+
+
 class Kernel:
     """A kernel function: ``py_func`` plus numba options; calls go to the AOT build or numba's dispatcher."""
 
@@ -49,6 +59,7 @@ class Kernel:
         self.__doc__ = py_func.__doc__
         self.__wrapped__ = py_func
         self._dispatcher: Any = None
+        self._variants: dict[str, Any] = {}
         self._call: Callable[..., Any] = self._first_call
 
     @property
@@ -96,19 +107,44 @@ class Kernel:
             import numba
 
             _register_typeof()
-            fn = self.py_func
-            assert isinstance(fn, types.FunctionType), f"{self.key}: a kernel must be a plain function"
-            g = _numba_globals(self.__module__)
-            twin = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
-            twin.__kwdefaults__ = fn.__kwdefaults__
-            twin.__qualname__ = fn.__qualname__
-            twin.__module__ = fn.__module__
-            twin.__doc__ = fn.__doc__
-            self._dispatcher = numba.njit(**self.options)(twin)
+            self._dispatcher = numba.njit(**self.options)(self._twin(_numba_globals(self.__module__), ""))
         return self._dispatcher
 
+    def variant(self, name: str, replace: dict[str, Kernel] | None = None, **options: Any) -> Any:
+        """numba's dispatcher of this kernel's source under other ``options`` (``parallel=True``), once per name.
+
+        ``replace`` maps names of the kernel's module globals to kernels whose variant ``name`` (made
+        before) the compilation calls instead: a multi-step kernel calling a threaded step. The compiled
+        function is called ``<function>__<name>``, so that numba caches it apart from the kernel. JIT
+        only: the ahead-of-time build does not hold variants.
+        """
+        if name not in self._variants:
+            import numba
+
+            _register_typeof()
+            g = dict(_numba_globals(self.__module__))
+            for glob, k in (replace or {}).items():
+                if not isinstance(g.get(glob), numba.core.registry.CPUDispatcher):
+                    raise KeyError(f"{self.key}: no kernel {glob!r} among its module's globals to replace")
+                if name not in k._variants:
+                    raise KeyError(f"{self.key}: {k.key} has no variant {name!r} yet; make it first")
+                g[glob] = k._variants[name]
+            self._variants[name] = numba.njit(**(self.options | options))(self._twin(g, "__" + name))
+        return self._variants[name]
+
+    def _twin(self, g: dict[str, Any], suffix: str) -> types.FunctionType:
+        """The kernel's function over the globals ``g``, named with ``suffix`` (numba's cache files follow the name)."""
+        fn = self.py_func
+        assert isinstance(fn, types.FunctionType), f"{self.key}: a kernel must be a plain function"
+        twin = types.FunctionType(fn.__code__, g, fn.__name__ + suffix, fn.__defaults__, fn.__closure__)
+        twin.__kwdefaults__ = fn.__kwdefaults__
+        twin.__qualname__ = fn.__qualname__ + suffix
+        twin.__module__ = fn.__module__
+        twin.__doc__ = fn.__doc__
+        return twin
+
     def __getattr__(self, name: str) -> Any:  # signatures, inspect_llvm, ...: numba's dispatcher
-        if name.startswith("__") or name in ("_dispatcher", "_call"):
+        if name.startswith("__") or name in ("_dispatcher", "_variants", "_call"):
             raise AttributeError(name)
         return getattr(self.dispatcher, name)
 
@@ -122,13 +158,17 @@ def _numba_globals(module: str) -> dict[str, Any]:
     One dict per module, brought up to date (in place) whenever one of its kernels gets its dispatcher,
     so that a kernel compiled later sees what the module defined since, as with plain numba.
     """
+    import numba
+
     g = _NUMBA_GLOBALS.setdefault(module, {})
     fresh = [(name, val) for name, val in vars(sys.modules[module]).items()
-             if not (name in g and (g[name] is val or isinstance(val, Kernel)))]
+             if not (name in g and (g[name] is val or isinstance(val, Kernel) or val is prange))]
     g.update(fresh)  # first, so that kernels of this module referring to each other find the dict complete
     for name, val in fresh:
         if isinstance(val, Kernel):
             g[name] = val.dispatcher
+        elif val is prange:
+            g[name] = numba.prange
     return g
 
 
@@ -170,6 +210,16 @@ def _register(fn: Callable[..., Any], options: dict[str, Any]) -> Kernel:
     k = Kernel(fn, options)
     _REGISTRY.append(k)
     return k
+
+
+def variant(kernel: Callable[..., Any], name: str, replace: dict[str, Callable[..., Any]] | None = None,
+            **options: Any) -> Callable[..., Any]:
+    """:meth:`Kernel.variant` of a function decorated with :func:`njit` (typed as the function itself)."""
+    ks = [kernel, *(replace or {}).values()]
+    bad = [k for k in ks if not isinstance(k, Kernel)]
+    if bad:
+        raise TypeError(f"not sail_sim kernels (decorated with sail_sim.jit.njit): {bad!r}")
+    return kernel.variant(name, replace, **options)  # type: ignore[attr-defined,no-any-return]
 
 
 def registry() -> list[Kernel]:

@@ -18,13 +18,15 @@ Usage::
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
 from sail_sim import model as m
 from sail_sim import observables as ob
-from sail_sim.advance import rk4_advance
+from sail_sim.advance import THREADED_MIN_BOATS, check_threads, rk4_advance, threaded
 from sail_sim.boat import BoatParams
 from sail_sim.current import UniformCurrent
 from sail_sim.divergence import BOUNDS, first_out_of_bounds
@@ -112,11 +114,20 @@ class Simulator:
     per event check too)."""
 
     def __init__(self, boat: BoatParams | ModelParams, env: Environment | None = None, n_boats: int = 1,
-                 dt_s: float = 0.05) -> None:
+                 dt_s: float = 0.05, threads: int = 1) -> None:
         if not (isinstance(n_boats, int) and n_boats >= 1):
             raise SimulatorError(f"n_boats must be an integer >= 1, got {n_boats!r}")
         if not (math.isfinite(dt_s) and 0.0 < dt_s <= 1.0):
             raise SimulatorError(f"dt_s must be in (0, 1] s, got {dt_s!r}")
+        self.threads = check_threads(threads)
+        """Threads asked for to step the batch's boats (:func:`sail_sim.advance.threaded`; the same bits as 1);
+        :attr:`step_threads` says how many it uses."""
+        self.step_threads = threads if n_boats >= THREADED_MIN_BOATS else 1
+        """Threads the batch steps on: :attr:`threads` for batches of at least
+        :data:`sail_sim.advance.THREADED_MIN_BOATS` boats (on numba's JIT, so numba is imported), else 1."""
+        kernels: tuple[Callable[..., Any], Callable[..., Any]] = (
+            (rk4_step, rk4_advance) if self.step_threads == 1 else threaded(self.step_threads))
+        self._rk4_step, self._rk4_advance = kernels
         self.params = boat if isinstance(boat, ModelParams) else model_params(boat)
         self.boat = self.params.boat
         self._P = self.params.P.copy()  # own copy: the sail set changes it under way
@@ -281,8 +292,8 @@ class Simulator:
         self._set_cmd(self._cmd_r, rudder_cmd_rad, "rudder_cmd_rad")
         self._set_cmd(self._cmd_s, sheet_cmd_rad, "sheet_cmd_rad")
         w, c = self._env_now()
-        rk4_step(self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet, w, c, self._wave,
-                 self.t_s, self.dt_s, self._P, self._scratch)
+        self._rk4_step(self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet, w, c, self._wave,
+                       self.t_s, self.dt_s, self._P, self._scratch)
         self._steps += 1
         self.t_s = self.t_s + self.dt_s
         if self.t_s >= self._set_done_s and self._P[m.P_SET] != self._set_target:
@@ -300,14 +311,14 @@ class Simulator:
         is not a stall. One step and one zero-step :meth:`advance` run on copies of the state.
         """
         w, c = self._env_now()  # the environment of this step, as the first step() computes it
-        rk4_step(self.state.copy(), self.rudder_rad.copy(), self._cmd_r.copy(), self._cmd_s.copy(),
-                 self._sheet.copy(), w.copy(), c.copy(), self._wave.copy(), self.t_s, self.dt_s, self._P.copy(),
-                 np.empty_like(self._scratch))
+        self._rk4_step(self.state.copy(), self.rudder_rad.copy(), self._cmd_r.copy(), self._cmd_s.copy(),
+                       self._sheet.copy(), w.copy(), c.copy(), self._wave.copy(), self.t_s, self.dt_s,
+                       self._P.copy(), np.empty_like(self._scratch))
         first_out_of_bounds(self.state, BOUNDS)
-        rk4_advance(0, self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet, self._wind_buf,
-                    _NO_GUSTS, _NO_GUSTS, 1.0, self._wind_buf, self._wind_buf, self._wave, self.t_s, self.dt_s,
-                    self._P, self._scratch, self._set_done_s, float(self._set_target), self._reef_target, 0.0,
-                    BOUNDS, *_NO_RECORD)
+        self._rk4_advance(0, self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet, self._wind_buf,
+                          _NO_GUSTS, _NO_GUSTS, 1.0, self._wind_buf, self._wind_buf, self._wave, self.t_s,
+                          self.dt_s, self._P, self._scratch, self._set_done_s, float(self._set_target),
+                          self._reef_target, 0.0, BOUNDS, *_NO_RECORD)
 
     def advance(self, n_steps: int, rudder_cmd_rad: np.ndarray | float, sheet_cmd_rad: np.ndarray | float,
                 record: tuple[np.ndarray, np.ndarray] | None = None) -> int:
@@ -346,11 +357,11 @@ class Simulator:
         else:
             gs, gd = e.wind.gusts.grid_until(self.t_s + (n + 1) * self.dt_s)
             gdt = e.wind.gusts.grid_dt_s
-        done, t = rk4_advance(n, self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet,
-                              self._wind_base, gs, gd, gdt, self._wind_buf, self._cur_const, self._wave, self.t_s,
-                              self.dt_s, self._P, self._scratch, self._set_done_s, float(self._set_target),
-                              self._reef_target, self._reef_rate * self.dt_s, BOUNDS,
-                              *(record if record is not None else _NO_RECORD))
+        done, t = self._rk4_advance(n, self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet,
+                                    self._wind_base, gs, gd, gdt, self._wind_buf, self._cur_const, self._wave,
+                                    self.t_s, self.dt_s, self._P, self._scratch, self._set_done_s,
+                                    float(self._set_target), self._reef_target, self._reef_rate * self.dt_s, BOUNDS,
+                                    *(record if record is not None else _NO_RECORD))
         self._steps += int(done)
         self.t_s = float(t)
         return int(done)

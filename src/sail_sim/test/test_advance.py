@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from sail_sim import observables as ob
+from sail_sim.advance import THREADED_MIN_BOATS
 from sail_sim.boat import load_boat
 from sail_sim.divergence import DivergenceError, DivergenceGuard
 from sail_sim.environment import environment_from_config
+from sail_sim.errors import SimulatorError
 from sail_sim.sailplan import SET_SPINNAKER
 from sail_sim.simulator import Simulator
 
@@ -22,21 +24,27 @@ ALL_FORCES = {
 }
 
 
-def _pair(cfg: dict, n_boats: int = 3) -> tuple[Simulator, Simulator]:
+def _pair(cfg: dict, n_boats: int = 3, threads: int = 1) -> tuple[Simulator, Simulator]:
+    """(reference, other): the same boats; the other one steps its batch on ``threads`` threads."""
     boat = load_boat("first_class_8")
     sims = []
-    for _ in range(2):
-        s = Simulator(boat, environment_from_config(cfg, seed=5), n_boats=n_boats)
+    for th in (1, threads):
+        s = Simulator(boat, environment_from_config(cfg, seed=5), n_boats=n_boats, threads=th)
         s.reset(yaw_enu_rad=np.linspace(-2.5, 2.5, n_boats), u_mps=2.0)
         sims.append(s)
     return sims[0], sims[1]
 
 
+@pytest.mark.parametrize("threads", [1, 2], ids=["serial", "2-threads"])
 @pytest.mark.parametrize("cfg", [ALL_FORCES, {"wind": {"from_deg": 200.0, "speed_mps": 4.0}}],
                          ids=["gusts-current-waves", "constant-wind-calm"])
-def test_advance_equals_step_by_step_bit_for_bit(cfg: dict) -> None:
-    ref, fast = _pair(cfg)
-    segments = [(np.array([0.05, -0.1, 0.2]), 0.6), (-0.15, np.array([0.3, 0.8, 1.2])), (0.0, 1.2)] * 6
+def test_advance_equals_step_by_step_bit_for_bit(cfg: dict, threads: int) -> None:
+    """advance() (serial, or a batch large enough for 2 threads) against the serial step() one dt at a time."""
+    n_boats = 3 if threads == 1 else THREADED_MIN_BOATS
+    ref, fast = _pair(cfg, n_boats=n_boats, threads=threads)
+    assert fast.step_threads == threads
+    segments = [(np.resize([0.05, -0.1, 0.2], n_boats), 0.6), (-0.15, np.resize([0.3, 0.8, 1.2], n_boats)),
+                (0.0, 1.2)] * 6
     for i, (rud, sheet) in enumerate(segments):
         n = 1 + 7 * i
         if i == 4:  # a spinnaker hoist ends inside a later segment
@@ -99,3 +107,29 @@ def test_warm_up_loads_the_kernels_without_moving_the_simulation() -> None:
         warm.step(0.1, 0.7)
     assert warm.state.tobytes() == ref.state.tobytes()
     assert warm.outputs_array().tobytes() == ref.outputs_array().tobytes()
+
+
+def test_threaded_steps_equal_serial_steps_bit_for_bit() -> None:
+    """step() with a batch on 2 threads: the serial step's bits, boat by boat."""
+    n = THREADED_MIN_BOATS + 1  # odd: the threads' shares differ
+    ref, par = _pair(ALL_FORCES, n_boats=n, threads=2)
+    assert (ref.step_threads, par.step_threads) == (1, 2)
+    rud = np.linspace(-0.2, 0.2, n)
+    for _ in range(120):
+        ref.step(rud, 0.7)
+        par.step(rud, 0.7)
+    assert par.t_s == ref.t_s == pytest.approx(6.0)
+    assert par.state.tobytes() == ref.state.tobytes()
+    assert par.rudder_rad.tobytes() == ref.rudder_rad.tobytes()
+    assert np.ptp(ref.state[:, 2]) > 1.0  # the boats differ, so a mix-up between them would show
+
+
+def test_a_small_batch_steps_on_one_thread_whatever_it_asked() -> None:
+    sim = Simulator(load_boat("first_class_8"), n_boats=THREADED_MIN_BOATS - 1, threads=2)
+    assert (sim.threads, sim.step_threads) == (2, 1)
+
+
+@pytest.mark.parametrize("threads", [0, 1000, 2.0, True])
+def test_a_thread_count_outside_numbas_range_is_refused(threads: object) -> None:
+    with pytest.raises(SimulatorError, match=r"threads must be an integer in \[1, \d+\].*got " + str(threads)):
+        Simulator(load_boat("first_class_8"), threads=threads)  # type: ignore[arg-type]

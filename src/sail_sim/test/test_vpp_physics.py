@@ -117,3 +117,27 @@ def test_cells_that_cannot_balance_are_reported_not_converged() -> None:
     # a simulation given too little time to settle: every cell failed, NaN, not zero
     sim = simulation_polar(fc8, grid, n_scan=4, crit=SteadyCriteria(max_time_s=4.0))
     assert np.all(sim.status == FAILED) and np.all(np.isnan(sim.speed_mps)) and not np.any(sim.converged)
+
+
+def test_the_simulation_polar_on_two_threads_is_the_serial_one_bit_for_bit(monkeypatch: pytest.MonkeyPatch) -> None:
+    """threads=2 steps each batch of at least 128 boats on two threads: the same polar, every field."""
+    from sail_sim.vpp import steady
+
+    used: list[int] = []
+
+    class Counted(steady.Simulator):  # the real simulator; it only notes how many threads each batch used
+        def __init__(self, *args: object, **kwargs: object) -> None:
+            super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+            used.append(self.step_threads)
+
+    monkeypatch.setattr(steady, "Simulator", Counted)
+    boat = load_boat("robot_1m8")
+    grid = VppGrid(knots_to_mps(np.array([6.0, 12.0])), np.radians(np.linspace(40.0, 175.0, 16)))
+    serial = simulation_polar(boat, grid, n_scan=4)
+    assert set(used) == {1}
+    threaded = simulation_polar(boat, grid, n_scan=4, threads=2)  # the scan: 2 x 16 cells x 4 sheets = 128 boats
+    assert used[len(used) // 2] == 2 and 1 in used[len(used) // 2:]  # the scan on 2 threads, small batches on 1
+    assert np.count_nonzero(serial.converged) >= 24
+    for f in ("speed_mps", "sheet_rad", "heel_rad", "leeway_rad", "rudder_rad", "status"):
+        assert getattr(threaded, f).tobytes() == getattr(serial, f).tobytes(), f
+    assert threaded.info["steps"] == serial.info["steps"]

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -43,6 +44,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--trim-keep", type=float, default=0.99, metavar="F",
                    help="report the sheet eased out from the fastest while the speed stays >= F of the best, off "
                         "the stall edge (default 0.99; 1 = the fastest trim)")
+    p.add_argument("--threads", type=int, default=1, metavar="N",
+                   help="simulation method: step each batch's boats on N threads, e.g. the machine's cores (the "
+                        "same polar; the first run with N > 1 compiles the threaded kernels, about 1 min, then "
+                        "cached; default 1)")
     p.add_argument("--no-plot", action="store_true", help="skip polar.png")
 
 
@@ -53,6 +58,9 @@ def _check(args: argparse.Namespace) -> None:
         raise VppInputError(f"--sheet-scan {args.sheet_scan} is out of range; allowed: 3-60")
     if not 0.9 <= args.trim_keep <= 1.0:
         raise VppInputError(f"--trim-keep {args.trim_keep} is out of range; allowed: 0.9-1.0")
+    cores = os.cpu_count() or 1
+    if not 1 <= args.threads <= cores:
+        raise VppInputError(f"--threads {args.threads} is out of range; allowed: 1-{cores} (this machine's cores)")
 
 
 def _write_compare(path: Path, res: PolarResult, cmp: Comparison) -> None:
@@ -110,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
         with tqdm(desc="simulation", unit="step", unit_scale=True, leave=False) as bar:
             sim = best_set_polar(boat, grid, lambda mp, g: simulation_polar(boat, g, n_scan=args.sheet_scan,
                                                                             progress=bar.update, keep_frac=keep,
-                                                                            mp=mp))
+                                                                            mp=mp, threads=args.threads))
         _report(sim)
     main = eq if eq is not None else sim
     assert main is not None

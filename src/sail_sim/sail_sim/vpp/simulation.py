@@ -44,8 +44,9 @@ class _Evaluator:
     """Speeds (K, N) at sheets (K, N) by simulation; keeps each cell's fastest steady state as warm start."""
 
     def __init__(self, mp: ModelParams, tws: np.ndarray, twa: np.ndarray, crit: SteadyCriteria, batched: bool,
-                 progress: Progress | None) -> None:
+                 progress: Progress | None, threads: int = 1) -> None:
         self.mp, self.tws, self.twa, self.crit, self.batched = mp, tws, twa, crit, batched
+        self.threads = threads
         n = tws.size
         self.best_u = np.full(n, -np.inf)
         self.state = np.zeros((n, m.NX))
@@ -64,7 +65,7 @@ class _Evaluator:
                 self.integral[cells], self.crit)
         self.batches += 1
         self.boats += cells.size
-        run = sail_to_steady(*args, progress=self.progress)
+        run = sail_to_steady(*args, progress=self.progress, threads=self.threads)
         self.steps += run.steps
         return run
 
@@ -106,8 +107,11 @@ class _Evaluator:
 def simulation_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_tol_rad: float = math.radians(0.5),
                      crit: SteadyCriteria = DEFAULT_CRITERIA, batched: bool = True,
                      progress: Progress | None = None, tack: str = "port",
-                     keep_frac: float | None = EASE_KEEP_FRAC, mp: ModelParams | None = None) -> PolarResult:
+                     keep_frac: float | None = EASE_KEEP_FRAC, mp: ModelParams | None = None,
+                     threads: int = 1) -> PolarResult:
     """The simulation polar of ``boat`` on ``grid`` (see the module docstring).
+
+    ``threads``: each batch's boats stepped on that many threads (the same polar, bit for bit).
 
     ``tack``: ``port`` (wind over the port side, the default) or ``starboard``; ``keep_frac``: ease the
     trim from the fastest while the speed stays above this fraction of it, as the equilibrium method does.
@@ -117,7 +121,7 @@ def simulation_polar(boat: BoatParams, grid: VppGrid, n_scan: int = 10, sheet_to
     t0 = time.perf_counter()
     mp = model_params(boat) if mp is None else mp
     tws, twa = grid.cells()
-    ev = _Evaluator(mp, tws, solving_twa_rad(twa, tack), crit, batched, progress)
+    ev = _Evaluator(mp, tws, solving_twa_rad(twa, tack), crit, batched, progress, threads)
     search = maximise(ev, tws.size, sheet_min_rad(boat), boat.sheet_max_rad, n_scan=n_scan, tol_rad=sheet_tol_rad)
     fastest = search.speed_mps
     if keep_frac is not None and keep_frac < 1.0:

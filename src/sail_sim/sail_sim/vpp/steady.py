@@ -103,10 +103,10 @@ class SteadyRun:
 
 
 def _simulator(mp: ModelParams, tws: np.ndarray, twa: np.ndarray, st: np.ndarray, rudder: np.ndarray,
-               sheet: np.ndarray, dt_s: float, t_s: float) -> Simulator:
+               sheet: np.ndarray, dt_s: float, t_s: float, threads: int) -> Simulator:
     """A batch Simulator of these boats (per-boat wind), reset to ``st`` (N, NX) on heading ``st[:, IYAW]``."""
     env = Environment(wind=WindField(CellWind(true_wind_body(tws, twa))))
-    sim = Simulator(mp, env, n_boats=int(tws.size), dt_s=dt_s)
+    sim = Simulator(mp, env, n_boats=int(tws.size), dt_s=dt_s, threads=threads)
     sim.reset(yaw_enu_rad=st[:, m.IYAW], u_mps=st[:, m.IU], v_mps=st[:, m.IV], r_radps=st[:, m.IR],
               heel_rad=st[:, m.IPHI], p_radps=st[:, m.IP], rudder_rad=rudder, sheet_rad=sheet, t_s=t_s)
     return sim
@@ -114,8 +114,12 @@ def _simulator(mp: ModelParams, tws: np.ndarray, twa: np.ndarray, st: np.ndarray
 
 def sail_to_steady(mp: ModelParams, tws_mps: np.ndarray, twa_rad: np.ndarray, sheet_rad: np.ndarray,
                    state0: np.ndarray, rudder0_rad: np.ndarray, integral0: np.ndarray,
-                   crit: SteadyCriteria = DEFAULT_CRITERIA, progress: Progress | None = None) -> SteadyRun:
+                   crit: SteadyCriteria = DEFAULT_CRITERIA, progress: Progress | None = None,
+                   threads: int = 1) -> SteadyRun:
     """Simulate every boat (one per entry of the (N,) inputs) until all are steady; see the module docstring.
+
+    ``threads``: the batch's boats stepped on that many threads (:class:`~sail_sim.simulator.Simulator`;
+    the same results).
 
     ``state0`` (N, NX) are the start states (their yaw is set to 0, their position to the origin).
     Once half the batch is classified, the rest goes on in a new, smaller batch (same states,
@@ -141,7 +145,7 @@ def sail_to_steady(mp: ModelParams, tws_mps: np.ndarray, twa_rad: np.ndarray, sh
     prev_u = np.full(n, math.nan)
     max_steps = round(crit.max_time_s / crit.dt_s)
     idx = np.arange(n)
-    sim = _simulator(mp, tws_all, twa_all, st0, final_rudder, sheet_all, dt, 0.0)
+    sim = _simulator(mp, tws_all, twa_all, st0, final_rudder, sheet_all, dt, 0.0, threads)
     sheet = sheet_all
     integ = integral
     acc = np.zeros((4, n))
@@ -187,7 +191,7 @@ def sail_to_steady(mp: ModelParams, tws_mps: np.ndarray, twa_rad: np.ndarray, sh
         if np.any(fin) and 0 < np.count_nonzero(keep) <= idx.size // 2:
             idx, st, rud, integ = idx[keep], state[keep].copy(), sim.rudder_rad[keep].copy(), integ[keep]
             sheet = sheet_all[idx]
-            sim = _simulator(mp, tws_all[idx], twa_all[idx], st, rud, sheet, dt, sim.t_s)
+            sim = _simulator(mp, tws_all[idx], twa_all[idx], st, rud, sheet, dt, sim.t_s, threads)
             acc = np.zeros((4, idx.size))
         elif not np.any(keep):
             idx = idx[keep]

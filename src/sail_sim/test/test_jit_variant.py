@@ -1,0 +1,31 @@
+"""sail_sim.jit's variants (the same kernel source under other numba options) and prange: what they refuse."""
+
+from __future__ import annotations
+
+import pytest
+
+from sail_sim import jit
+from sail_sim.advance import rk4_advance
+from sail_sim.integrator import rk4_step
+
+
+def test_prange_is_range_in_python() -> None:
+    assert list(jit.prange(2, 7, 2)) == [2, 4, 6]
+
+
+def test_a_variant_of_a_plain_function_is_refused() -> None:
+    def plain(x: float) -> float:
+        return x
+
+    with pytest.raises(TypeError, match="not sail_sim kernels"):
+        jit.variant(plain, "threads", parallel=True)
+
+
+def test_replacing_a_name_that_is_not_a_kernel_of_the_module_is_refused() -> None:
+    with pytest.raises(KeyError, match="no kernel 'math' among its module's globals"):
+        jit.variant(rk4_advance, "test-none", replace={"math": rk4_step})
+
+
+def test_a_replacement_needs_its_variant_made_first() -> None:
+    with pytest.raises(KeyError, match=r"sail_sim.integrator:rk4_step has no variant 'test-unmade' yet"):
+        jit.variant(rk4_advance, "test-unmade", replace={"rk4_step": rk4_step})
