@@ -141,6 +141,7 @@ def _where(pid: int, run_dir: Path) -> str:
     return f"{pid} {node}: threads {', '.join(waits)}; log tail: {tail}"
 
 
+@pytest.mark.solo  # a 5 s bound on nine processes' DDS teardown: not while the other worker takes the CPU
 def test_a_sigkilled_launcher_leaves_no_node_behind(tmp_path: Path) -> None:
     """SIGKILL gives the launcher no chance to clean up: every node must still stop, within 5 s."""
     out = tmp_path / "run"
