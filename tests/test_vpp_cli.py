@@ -45,6 +45,24 @@ def test_both_methods_write_the_three_files_that_the_pilot_loads(tmp_path: Path)
     assert rows[0][0] == "tws_mps" and len(rows) == 3
 
 
+@pytest.mark.slow
+def test_the_simulation_on_two_threads_writes_the_same_polar(tmp_path: Path) -> None:
+    """--threads 2: the scan's batches (2 TWS x 16 TWA x 10 sheets = 320 boats) on two threads, the same files."""
+    runs = {}
+    for threads in ("1", "2"):
+        out = tmp_path / f"t{threads}"
+        res = _run("--boat", "robot_1m8", "--tws-kn", "6,12", "--twa-deg", "40:175:9", "--method", "simulation",
+                   "--threads", threads, "--no-plot", "--out", str(out))
+        assert res.returncode == 0, res.stderr[-2000:]
+        assert ("on 2 threads" in res.stdout) == (threads == "2"), res.stdout
+        doc = json.loads((out / "polar.json").read_text())
+        doc["vpp"].pop("wall_s", None)
+        runs[threads] = ((out / "polar.csv").read_bytes(), doc)
+    assert runs["2"] == runs["1"]
+    lines = runs["1"][0].decode().splitlines()
+    assert len(lines) == 3 and len(lines[0].split(",")) == 17  # the TWA header, a row per TWS
+
+
 def test_not_converged_cells_are_empty_in_csv_and_null_in_json(tmp_path: Path) -> None:
     from sail_sim.boat import load_boat
     from sail_sim.vpp.equilibrium import equilibrium_polar

@@ -115,6 +115,9 @@ def run(args: argparse.Namespace) -> int:
                                                                              mp=mp))
         _report(eq)
     if args.method in ("simulation", "both"):
+        if args.threads > 1:
+            print(f"simulation on {args.threads} threads (batches of 128 boats or more; numba's JIT: the first "
+                  "run compiles the threaded kernels, about a minute, then they are cached)")
         with tqdm(desc="simulation", unit="step", unit_scale=True, leave=False) as bar:
             sim = best_set_polar(boat, grid, lambda mp, g: simulation_polar(boat, g, n_scan=args.sheet_scan,
                                                                             progress=bar.update, keep_frac=keep,
