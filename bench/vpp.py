@@ -5,7 +5,8 @@ Prints the wall time of
 
 1. the equilibrium method (first call, which may include numba compilation, and a
    second, warm call; goal < 3 s);
-2. the batched simulation method (one Simulator batch per sheet evaluation);
+2. the batched simulation method (one Simulator batch per sheet evaluation), on one thread and on
+   every core (``threads``);
 3. a naive sequential simulation, one cell and one sheet candidate at a time (the
    same algorithm with batches of one boat, the way paper 1 describes it). It is
    timed on a representative subset of cells and extrapolated to the full grid;
@@ -49,6 +50,13 @@ def main() -> None:
     print(f"simulation, batched:  {sim.wall_s:7.2f} s; {sim.info['boats_simulated']} boat runs in "
           f"{sim.info['batches']} batches, {sim.info['steps']} batch steps; {sim.n_failed} not converged")
     print(f"  cross-check vs equilibrium: {compare(eq, sim).summary()}")
+    threads = os.cpu_count() or 1
+    if threads > 1:  # the same batches on every core (Simulator(threads=...): batches of >= 128 boats)
+        simulation_polar(boat, VppGrid.from_specs(tws_kn="6", twa_deg="30:180:5"), threads=threads)  # compile/load
+        par = simulation_polar(boat, grid, threads=threads)
+        same = all(getattr(par, f).tobytes() == getattr(sim, f).tobytes() for f in ("speed_mps", "sheet_rad", "status"))
+        print(f"simulation, batched on {threads} threads: {par.wall_s:7.2f} s ({sim.wall_s / par.wall_s:.2f}x the one "
+              f"thread's); {'the same' if same else 'NOT the same'} polar, bit for bit")
     sub = VppGrid.from_specs(tws_kn=args.subset_tws_kn, twa_deg=args.subset_twa_deg)
     n_sub = sub.shape[0] * sub.shape[1]
     naive = simulation_polar(boat, sub, batched=False)
