@@ -92,7 +92,7 @@ def test_not_converged_cells_are_empty_in_csv_and_null_in_json(tmp_path: Path) -
     (["--boat", "/nonexistent/boat.yaml"], r"boat( file)? '/nonexistent/boat.yaml' (not found|does not exist)"),
     (["--boat", "no_such_preset"], "known boats: "),
     (["--boat", "robot_1m8", "--trim-keep", "0.5"], r"--trim-keep 0.5 is out of range; allowed: 0.9-1.0"),
-    (["--boat", "robot_1m8", "--threads", "0"], r"--threads 0 is out of range; allowed: 1-\d+ \(this machine's"),
+    (["--boat", "robot_1m8", "--threads", "0"], r"--threads 0 is out of range; allowed: 1-\d+ \(the CPUs this"),
 ])
 def test_bad_input_gets_a_clear_error_and_exit_2(tmp_path: Path, args: list[str], match: str) -> None:
     import re

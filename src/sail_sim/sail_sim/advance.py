@@ -102,13 +102,23 @@ WAIT_POLICY_ENV = ("OMP_WAIT_POLICY", "PASSIVE")
 spinning, so the Python between steps (a PID, the bookkeeping of a VPP) does not burn the other cores."""
 
 
+def max_threads() -> int:
+    """numba's thread limit without importing numba: ``NUMBA_NUM_THREADS`` if set, else the CPUs this process
+    may run on (its affinity mask, as numba counts them; a container's cpuset can hold fewer than the machine)."""
+    env = os.environ.get("NUMBA_NUM_THREADS", "")
+    if env:
+        return int(env)
+    getaff = getattr(os, "sched_getaffinity", None)
+    return max(1, len(getaff(0)) if getaff is not None else os.cpu_count() or 1)
+
+
 def check_threads(threads: object) -> int:
-    """``threads`` if it is an integer from 1 to numba's thread limit (``NUMBA_NUM_THREADS``, by default the
-    machine's CPUs), else :class:`~sail_sim.errors.SimulatorError` naming the value and the range."""
-    limit = int(os.environ.get("NUMBA_NUM_THREADS", "") or os.cpu_count() or 1)
+    """``threads`` if it is an integer from 1 to :func:`max_threads`, else
+    :class:`~sail_sim.errors.SimulatorError` naming the value and the range."""
+    limit = max_threads()
     if not (isinstance(threads, int) and not isinstance(threads, bool) and 1 <= threads <= limit):
         raise SimulatorError(f"threads must be an integer in [1, {limit}] (numba's NUMBA_NUM_THREADS, by default "
-                             f"the CPUs), got {threads!r}")
+                             f"the CPUs this process may use), got {threads!r}")
     return threads
 
 

@@ -133,3 +133,17 @@ def test_a_small_batch_steps_on_one_thread_whatever_it_asked() -> None:
 def test_a_thread_count_outside_numbas_range_is_refused(threads: object) -> None:
     with pytest.raises(SimulatorError, match=r"threads must be an integer in \[1, \d+\].*got " + str(threads)):
         Simulator(load_boat("first_class_8"), threads=threads)  # type: ignore[arg-type]
+
+
+def test_the_thread_limit_follows_numba_s_rule(monkeypatch: pytest.MonkeyPatch) -> None:
+    """NUMBA_NUM_THREADS when set, else the affinity mask (what numba's set_num_threads accepts)."""
+    import os
+
+    from sail_sim.advance import max_threads
+
+    monkeypatch.delenv("NUMBA_NUM_THREADS", raising=False)
+    assert max_threads() == len(os.sched_getaffinity(0))
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "1")
+    assert max_threads() == 1
+    with pytest.raises(SimulatorError, match=r"threads must be an integer in \[1, 1\].*got 2"):
+        Simulator(load_boat("first_class_8"), n_boats=THREADED_MIN_BOATS, threads=2)

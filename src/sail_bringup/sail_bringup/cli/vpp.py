@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -58,9 +57,12 @@ def _check(args: argparse.Namespace) -> None:
         raise VppInputError(f"--sheet-scan {args.sheet_scan} is out of range; allowed: 3-60")
     if not 0.9 <= args.trim_keep <= 1.0:
         raise VppInputError(f"--trim-keep {args.trim_keep} is out of range; allowed: 0.9-1.0")
-    cores = os.cpu_count() or 1
+    from sail_sim.advance import max_threads
+
+    cores = max_threads()
     if not 1 <= args.threads <= cores:
-        raise VppInputError(f"--threads {args.threads} is out of range; allowed: 1-{cores} (this machine's cores)")
+        raise VppInputError(f"--threads {args.threads} is out of range; allowed: 1-{cores} (the CPUs this process "
+                            "may use, or NUMBA_NUM_THREADS)")
 
 
 def _write_compare(path: Path, res: PolarResult, cmp: Comparison) -> None:
