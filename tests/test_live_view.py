@@ -123,15 +123,19 @@ def test_live_view_end_to_end(node_procs: ProcessGroup, tmp_path: Path) -> None:
     port = free_port()
     out = tmp_path / "run"
     run = node_procs.start_python("sailbot_run", "sail_bringup.cli.main", [
-        "run", "default", "--live", "--live-port", str(port), "--out", str(out), "--rtf", "20",
+        "run", "default", "--live", "--live-port", str(port), "--out", str(out), "--rtf", "20", "--realtime",
         "--no-progress", "--no-plots", "--full-duration", "--set", "duration_s=900"])
     run.wait_for_log(r"live view: ws://127\.0\.0\.1:\d+", 30)
     c = asyncio.run(session(f"ws://127.0.0.1:{port}"))["client"]
     assert run.wait(300) == 0, run.tail(30)
     log = (out / "logs" / "foxglove_node.log").read_text()
     assert "slow-client outbox-full reports" in log and "refused" in log
-    # the client that never reads cost the graph no pilot period (nor the simulator its pace) at --rtf 20
-    overruns = json.loads((out / "summary.json").read_text())["engine_details"]["overruns"]
+    # the client that never reads cost the graph no pilot period (nor the simulator its pace) at --rtf 20, with
+    # the timed nodes at SCHED_FIFO where the machine permits it (root in CI), as the README's live-view figure
+    # is measured: at normal priority a node of the 10-process graph on 2 cores was once not served for 30 ms
+    details = json.loads((out / "summary.json").read_text())["engine_details"]
+    assert details["realtime"]["dropped"] == [], details["realtime"]
+    overruns = details["overruns"]
     assert set(overruns) == {"sim_node", "guidance_node", "heading_controller_node"}, overruns
     assert all(n == 0 for n in overruns.values()), overruns
 
