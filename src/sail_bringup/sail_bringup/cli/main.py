@@ -9,7 +9,10 @@ subcommand module defines:
 
 Modules import only argparse-level things at import time; heavy imports
 (rclpy, matplotlib, numpy-heavy cores) go inside ``run`` so that
-``sailbot --help`` stays fast. Any :class:`~sail_msgs_py.errors.SailbotError`
+``sailbot --help`` stays fast. A command names its module (``open-loop`` is
+``sail_bringup.cli.open_loop``), so ``sailbot open-loop ...`` imports that one
+module and builds that one subparser; ``--help``, an unknown command or none
+build them all. Any :class:`~sail_msgs_py.errors.SailbotError`
 escaping ``run`` becomes ``sailbot <cmd>: error: <message>`` and exit code 2.
 SIGTERM and SIGHUP stop a command as Ctrl-C does (exit code 130): ``sailbot run``
 then stops its nodes in order and finalises the bag.
@@ -44,11 +47,28 @@ SUBCOMMANDS: tuple[str, ...] = (
 )
 """Module paths of the subcommands, in the order ``--help`` lists them."""
 
+
+def command_name(path: str) -> str:
+    """The command a subcommand module implements: its last name, ``_`` as ``-`` (its ``NAME``, tested)."""
+    return path.rsplit(".", 1)[-1].replace("_", "-")
+
+
+def _command_in(argv: Sequence[str]) -> str | None:
+    """The known command ``argv`` starts with, or None (``sailbot -h open-loop`` lists every command)."""
+    if argv and argv[0] in map(command_name, SUBCOMMANDS):
+        return argv[0]
+    return None
+
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
+BLAS_THREADS_ENV = ("OPENBLAS_NUM_THREADS", "1")
+"""Set (unless the user set it) before numpy loads, for this process and the nodes it starts: OpenBLAS
+would start a thread per core that spins about 0.1 s of CPU at numpy's import, in every process, and
+sailbot's linear algebra (a VPP's batched 3x3 and 4x4 solves, small dot products) never uses them."""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``sailbot`` parser: every subcommand, or only ``command`` (then only its module is imported)."""
     parser = argparse.ArgumentParser(
         prog="sailbot",
         description=(
@@ -59,6 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"sailbot {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for path in SUBCOMMANDS:
+        if command is not None and command_name(path) != command:
+            continue
         mod = importlib.import_module(path)
         p = sub.add_parser(mod.NAME, help=mod.HELP, description=mod.HELP)
         mod.add_arguments(p)
@@ -76,8 +98,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             signal.signal(sig, _stop_like_ctrl_c)
     # DDS stays on this machine unless the user chose otherwise (this process and every child it starts)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    os.environ.setdefault(*BLAS_THREADS_ENV)
+    words = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(_command_in(words))
+    args = parser.parse_args(words)
     if not getattr(args, "_run", None):
         parser.print_help()
         return EXIT_USAGE
