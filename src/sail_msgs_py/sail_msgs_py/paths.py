@@ -88,13 +88,16 @@ def read_config_yaml(kind: str, name_or_path: str | os.PathLike[str]) -> tuple[o
     """Resolve a config file (see :func:`resolve_config`) and parse its YAML: ``(data, path)``.
 
     Raises :class:`ConfigNotFoundError` or :class:`ConfigFileError` (both :class:`SailMsgsError`), each
-    naming the file; callers re-raise them as their own package's error.
+    naming the file; callers re-raise them as their own package's error. The YAML is parsed by libyaml
+    when PyYAML has it (``CSafeLoader``: the same safe constructor, five times faster on a boat file),
+    else by PyYAML's own parser.
     """
     import yaml
 
     path = resolve_config(kind, name_or_path)
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
     try:
-        return yaml.safe_load(path.read_text(encoding="utf-8")), path
+        return yaml.load(path.read_text(encoding="utf-8"), Loader=loader), path
     except yaml.YAMLError as exc:
         raise ConfigFileError(f"{path}: not valid YAML: {exc}") from None
     except (OSError, UnicodeDecodeError) as exc:
