@@ -43,6 +43,7 @@ from sail_bringup.engine.summary import RunSummary
 from sail_bringup.engine.world import World, build_world
 from sail_bringup.errors import UsageError
 from sail_bringup.mission import Mission
+from sail_bringup.progress import sim_seconds_bar
 from sail_sim.fields.errors import OutOfDomainError
 
 PROGRESS_EVERY_STEPS = 2000
@@ -105,7 +106,7 @@ class _Run:
     def run(self) -> None:
         dt = self.w.sim.dt_s
         n_steps = math.ceil(self.w.mission.duration_s / dt - 1e-9)
-        bar = _progress(self.opts.progress, n_steps * dt, self.w.mission.name)
+        bar = sim_seconds_bar(self.opts.progress, n_steps * dt, self.w.mission.name)
         self._bar_k = 0
         try:
             self._loop(n_steps, bar)
@@ -215,15 +216,6 @@ def _first_step_due(t_due_s: float, k: int, dt_s: float, slack_s: float) -> int:
     while t_due_s > quantize_s(j * dt_s) + slack_s:
         j += 1
     return j
-
-
-def _progress(enabled: bool, total_s: float, name: str) -> Any:
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=round(total_s, 3), unit="sim s", desc=name, file=sys.stderr, leave=False,
-                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.0f}/{total:.0f} sim s [{elapsed}<{remaining}]")
 
 
 def run_inprocess(mission: Mission, out_dir: str | Path, options: RunOptions | None = None) -> RunResult:

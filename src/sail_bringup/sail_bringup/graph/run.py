@@ -44,6 +44,7 @@ from sail_bringup.graph.specs import (
 )
 from sail_bringup.launch import GraphLaunch, NodeDiedError, NodeSpec
 from sail_bringup.mission import Mission
+from sail_bringup.progress import sim_seconds_bar
 from sail_msgs_py import topics
 from sail_msgs_py.lifeline import MAX_RT_PRIORITY
 from sail_msgs_py.lockstep import step_time_s
@@ -97,15 +98,6 @@ def _expected_links(record: bool, pilot: bool, extra: Sequence[NodeSpec],
         links.append((topics.SIM_STEP_ACK, [*SENSOR_NODES.values(), *steppers],
                       ["sim_node", *[n for n in steppers if n != "guidance_node"]]))
     return links
-
-
-def _progress(enabled: bool, total_s: float, name: str) -> Any:
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=round(total_s), unit=" sim s", desc=name, file=sys.stderr, leave=False, mininterval=1.0,
-                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} sim s [{elapsed}{postfix}]")
 
 
 def run_graph(mission: Mission, out_dir: str | Path, options: RunOptions | None = None,
@@ -275,7 +267,7 @@ def _follow(monitor: GraphMonitor, launch: GraphLaunch, mission: Mission, option
     rtf = min(graph.real_time_factor, 10.0) if graph.lockstep else graph.real_time_factor
     limit = graph.wall_timeout_s or mission.duration_s / rtf * 3.0 + 120.0
     t0 = time.monotonic()
-    bar = _progress(options.progress, mission.duration_s, f"{mission.name} (graph)")
+    bar = sim_seconds_bar(options.progress, mission.duration_s, f"{mission.name} (graph)", postfix=True)
     shown = 0.0
     try:
         while monitor.sim_time_s < mission.duration_s:
