@@ -48,7 +48,7 @@ def gusted_wind(t: float, wind_base: np.ndarray, gust_speed_mps: np.ndarray, gus
     apply_gust(wind_base, gs, gd, out)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd: np.ndarray, sheet_cmd: np.ndarray,
                 sheet: np.ndarray, wind_base: np.ndarray, gust_speed_mps: np.ndarray, gust_dir_rad: np.ndarray,
                 gust_dt_s: float, wind_buf: np.ndarray, current: np.ndarray, wave: np.ndarray, t: float, dt: float,
@@ -65,6 +65,10 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
     With ``rec_t`` of length >= ``n_steps`` (else empty), the time after each step goes to ``rec_t[j]``
     and the observables then (:func:`sail_sim.observables.batch_outputs`, the wind of that time) to
     ``rec[j]`` (N, NO).
+
+    It runs without the GIL (``nogil``, in the ahead-of-time build too): another Python thread can format
+    the rows of the last call meanwhile (``sailbot open-loop`` does). It touches no Python object; the
+    caller must not change its arrays until it returns.
     """
     gusts = gust_speed_mps.size > 0
     w = wind_base

@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
+from sail_sim import jit
 from sail_sim import observables as ob
 from sail_sim.advance import THREADED_MIN_BOATS
 from sail_sim.boat import load_boat
@@ -147,3 +151,38 @@ def test_the_thread_limit_follows_numba_s_rule(monkeypatch: pytest.MonkeyPatch) 
     assert max_threads() == 1
     with pytest.raises(SimulatorError, match=r"threads must be an integer in \[1, 1\].*got 2"):
         Simulator(load_boat("first_class_8"), n_boats=THREADED_MIN_BOATS, threads=2)
+
+
+GIL_RUN = """
+import threading
+import numpy as np
+from sail_sim.aot import loader
+from sail_sim.boat import load_boat
+from sail_sim.environment import environment_from_config
+from sail_sim.simulator import Simulator
+sim = Simulator(load_boat("first_class_8"), environment_from_config({"wind": {"from_deg": 0.0, "speed_mps": 5.0}}))
+sim.reset(yaw_enu_rad=0.5, u_mps=1.0)
+sim.advance(1, 0.0, 0.5)  # the kernel loaded
+before = sim.state.copy()
+n = 2_000_000
+done = []
+t = threading.Thread(target=lambda: done.append(sim.advance(n, 0.0, 0.5)))
+t.start()
+while np.array_equal(sim.state, before):  # until the kernel has moved the boat: it runs (or it is over)
+    pass
+while t.is_alive():  # a NaN in the state stops the kernel at its next step, if it still runs
+    sim.state[0, 0] = np.nan
+t.join()
+print(loader.in_use(), done[0] < n)
+"""
+
+
+@pytest.mark.parametrize("aot", [True, False], ids=["ahead-of-time", "jit"])
+def test_advance_lets_other_python_threads_run(aot: bool) -> None:
+    """rk4_advance releases the GIL: another thread runs Python (and changes the state) while it steps.
+
+    Held, the main thread could only see the boat moved once the 2,000,000 steps were over."""
+    env = {**os.environ, jit.AOT_ENV: "1" if aot else "0"}
+    res = subprocess.run([sys.executable, "-c", GIL_RUN], env=env, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == [str(aot), "True"]

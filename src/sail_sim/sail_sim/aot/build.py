@@ -21,6 +21,7 @@ start, same results.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import json
 import os
@@ -28,6 +29,7 @@ import shutil
 import sys
 import tempfile
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -114,8 +116,34 @@ def compile_module(seen: dict[str, dict[tuple[Any, ...], int]], out_dir: Path,
             # type is inferred, as the JIT does
             cc.export(name, tuple(argtypes))(k.dispatcher.py_func)  # type: ignore[no-untyped-call]
             exports.setdefault(key, []).append({"name": name, "args": specs})
-    cc.compile()
+    with _gil_released_for({k.dispatcher.py_func for k in kernels.values() if k.options.get("nogil")}):
+        cc.compile()
     return exports
+
+
+@contextlib.contextmanager
+def _gil_released_for(functions: set[Any]) -> Iterator[None]:
+    """While ``numba.pycc`` compiles, the exports of ``functions`` (kernels with ``nogil=True``) release the GIL.
+
+    pycc compiles every export with one set of flags and has no ``nogil`` option; its Python wrapper
+    releases the GIL when the flags' ``release_gil`` is set, as numba's JIT does for ``nogil=True``. So
+    its ``compile_extra`` sees a copy of the flags with ``release_gil`` set for these functions only.
+    """
+    pycc_compiler: Any = importlib.import_module("numba.pycc.compiler")
+    original = pycc_compiler.compile_extra
+
+    def compile_extra(typingctx: Any, targetctx: Any, func: Any, args: Any, return_type: Any, flags: Any,
+                      locals: Any, **kws: Any) -> Any:
+        if func in functions:
+            flags = flags.copy()
+            flags.release_gil = True
+        return original(typingctx, targetctx, func, args, return_type, flags, locals, **kws)
+
+    pycc_compiler.compile_extra = compile_extra
+    try:
+        yield
+    finally:
+        pycc_compiler.compile_extra = original
 
 
 def build(dest: Path = loader.HERE, log: Any = print) -> Path:
