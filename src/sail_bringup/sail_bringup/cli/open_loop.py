@@ -11,7 +11,13 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+import queue
+import sys
+import threading
 from pathlib import Path
+from typing import Any, TextIO
+
+from sail_bringup.progress import progress_bar
 
 NAME = "open-loop"
 HELP = "simulate one boat with fixed rudder and sheet; write a CSV (and a PNG of the track and speed)"
@@ -116,8 +122,81 @@ def plot_run(rows: list[dict[str, float]], path: Path, title: str) -> None:
 
 CHUNK_STEPS = 2000
 """Steps advanced (and recorded) per compiled call of :meth:`sail_sim.simulator.Simulator.advance`."""
+PLOT_POINTS = 20000
+"""About how many steps the PNG draws (every step up to twice this many, then every k-th and the last)."""
+PROGRESS_MIN_STEPS = 200_000
+"""Runs of this many steps or more show a progress bar: about a second of work on the ahead-of-time kernels
+(``bench/startup.py``: 30,000 steps, CSV included, take 0.3 s); shorter ones would only flash one."""
+BUFFERS = 3
+"""Record buffers of :class:`_ChunkWriter`: one being advanced into while the other is formatted."""
+SWITCH_INTERVAL_S = 0.001
+"""Python's thread switch interval while the CSV writer runs (:class:`_ChunkWriter`)."""
 _ROW = "%.6f," + ",".join(["%.9g"] * (len(CSV_COLUMNS) - 1)) + "\r\n"
 """One CSV row (``t`` in microsecond-resolution seconds, the rest 9 significant digits), csv module line end."""
+
+
+class _ChunkWriter:
+    """Turns recorded chunks into CSV rows and writes them on one background thread, in order.
+
+    The main thread advances the physics into one of :data:`BUFFERS` record buffers while this thread
+    formats the one before: :func:`sail_sim.advance.rk4_advance` releases the GIL, so on two cores the
+    physics and the formatting (a third of a 1500 s run each) overlap. The same format, the same bytes.
+    While it runs, Python's thread switch interval is :data:`SWITCH_INTERVAL_S`: when the kernel returns,
+    the main thread waits that long at most for the GIL that the formatting holds (5 ms by default,
+    about a chunk's physics).
+    """
+
+    def __init__(self, f: TextIO, cols: list[int], rows: int, n_outputs: int) -> None:
+        import numpy as np
+
+        self._np = np
+        self._f = f
+        self._cols = cols
+        self._free: queue.Queue[tuple[np.ndarray, np.ndarray]] = queue.Queue()
+        for _ in range(BUFFERS):
+            self._free.put((np.empty(rows), np.empty((rows, 1, n_outputs))))
+        self._full: queue.Queue[tuple[np.ndarray, np.ndarray, int] | None] = queue.Queue()
+        self._error: BaseException | None = None
+        self._interval_s = sys.getswitchinterval()
+        sys.setswitchinterval(min(self._interval_s, SWITCH_INTERVAL_S))
+        self._thread: threading.Thread | None = threading.Thread(target=self._write, name="open-loop CSV",
+                                                                 daemon=True)
+        self._thread.start()
+
+    def buffer(self) -> tuple[Any, Any]:
+        """A record buffer ``(t_s, rows)`` the thread is done with (waits for one); raise a writing error."""
+        self._raise()
+        return self._free.get()
+
+    def put(self, buffer: tuple[Any, Any], done: int) -> None:
+        """Write the first ``done`` steps of ``buffer`` (from :meth:`buffer`) after the chunks put before."""
+        self._full.put((*buffer, done))
+
+    def _write(self) -> None:
+        np = self._np
+        while (chunk := self._full.get()) is not None:
+            rec_t, rec, done = chunk
+            if self._error is None:  # after an error, the rest is dropped (the caller raises it)
+                try:
+                    block = np.column_stack((rec_t[:done], rec[:done, 0][:, self._cols])).tolist()
+                    self._f.write("".join([_ROW % tuple(r) for r in block]))
+                except BaseException as exc:  # raised again in the caller's thread
+                    self._error = exc
+            self._free.put((rec_t, rec))
+
+    def close(self) -> None:
+        """Write every chunk put, stop the thread, restore the switch interval; raise a writing error."""
+        if self._thread is not None:
+            self._full.put(None)
+            self._thread.join()
+            self._thread = None
+            sys.setswitchinterval(self._interval_s)
+        self._raise()
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            error, self._error = self._error, None
+            raise error
 
 
 def _columns() -> list[int]:
@@ -130,7 +209,6 @@ def _columns() -> list[int]:
 
 def run(args: argparse.Namespace) -> int:
     import numpy as np
-    from tqdm import tqdm
 
     from sail_msgs_py.frames import heading_deg_to_yaw_enu
     from sail_sim import observables as ob
@@ -147,46 +225,52 @@ def run(args: argparse.Namespace) -> int:
     sim.reset(yaw_enu_rad=float(heading_deg_to_yaw_enu(args.heading_deg)), u_mps=args.speed_mps, rudder_rad=rudder,
               sheet_rad=sheet)
     n = max(1, round(args.duration / args.dt))
-    keep_every = max(1, n // 20000)  # the plot keeps at most ~20,000 points; the CSV gets every step
-    rows: list[dict[str, float]] = []
+    keep_every = max(1, n // PLOT_POINTS)  # the CSV gets every step, the plot about PLOT_POINTS of them
+    plotted: list[list[float]] | None = [] if args.plot else None
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     cols = _columns()
-    rec_t = np.empty(min(n, CHUNK_STEPS))
-    rec = np.empty((rec_t.size, 1, ob.NO))
-
-    def keep(k: int, vals: list[float]) -> None:
-        if k % keep_every == 0 or k == n:
-            rows.append(dict(zip(CSV_COLUMNS, vals, strict=True)))
 
     with out.open("w", newline="", encoding="utf-8") as f:
         csv.writer(f).writerow(CSV_COLUMNS)
-        first = [sim.t_s, *sim.outputs_array()[0][cols].tolist()]
-        f.write(_ROW % tuple(first))
-        keep(0, first)
-        with tqdm(total=n, desc="open-loop", unit="step", disable=n < 20000, leave=False) as bar:
+        last = [sim.t_s, *sim.outputs_array()[0][cols].tolist()]
+        f.write(_ROW % tuple(last))
+        if plotted is not None:
+            plotted.append(last)
+        writer = _ChunkWriter(f, cols, rows=min(n, CHUNK_STEPS), n_outputs=ob.NO)
+        bar = progress_bar(n >= PROGRESS_MIN_STEPS, total=n, desc="open-loop", unit="step")
+        try:
             k = 0
             while k < n:
                 m = min(CHUNK_STEPS, n - k)
-                done = sim.advance(m, rudder, sheet, (rec_t, rec))
-                # a chunk's rows formatted at once (the same format, so the same bytes)
-                block = np.column_stack((rec_t[:done], rec[:done, 0][:, cols])).tolist()
-                f.write("".join([_ROW % tuple(r) for r in block]))
-                for j in range(-(k + 1) % keep_every, done, keep_every):
-                    keep(k + j + 1, block[j])
-                if k + done == n and n % keep_every:
-                    keep(n, block[done - 1])
+                rec_t, rec = buf = writer.buffer()
+                # the kernel runs without the GIL: meanwhile the writer formats the chunk before
+                done = sim.advance(m, rudder, sheet, buf)
+                last = [float(rec_t[done - 1]), *rec[done - 1, 0][cols].tolist()]
+                if plotted is not None:
+                    kept = slice(-(k + 1) % keep_every, done, keep_every)
+                    plotted.extend(np.column_stack((rec_t[kept], rec[kept, 0][:, cols])).tolist())
+                    if k + done == n and n % keep_every:
+                        plotted.append(last)
+                writer.put(buf, done)
                 k += done
-                bar.update(done)
+                if bar is not None:
+                    bar.update(done)
                 if done < m:  # the state left the divergence bounds: say when and why, exit 2
                     from sail_sim.divergence import DivergenceGuard
 
+                    writer.close()
                     DivergenceGuard(sim).check()
-    last = rows[-1]
-    print(f"{boat.name}: {n} steps of {args.dt} s; end at E {last['east_m']:.1f} m, N {last['north_m']:.1f} m, "
-          f"u {last['u_mps']:.2f} m/s ({100 * last['u_mps'] / boat.hull_speed_mps:.0f} % of hull speed), "
-          f"heel {math.degrees(last['heel_rad']):.1f} deg; wrote {out}")
-    if args.plot:
+        finally:
+            writer.close()  # every row computed is in the file, whatever stopped the run
+            if bar is not None:
+                bar.close()
+    end = dict(zip(CSV_COLUMNS, last, strict=True))
+    print(f"{boat.name}: {n} steps of {args.dt} s; end at E {end['east_m']:.1f} m, N {end['north_m']:.1f} m, "
+          f"u {end['u_mps']:.2f} m/s ({100 * end['u_mps'] / boat.hull_speed_mps:.0f} % of hull speed), "
+          f"heel {math.degrees(end['heel_rad']):.1f} deg; wrote {out}")
+    if plotted is not None:
+        rows = [dict(zip(CSV_COLUMNS, r, strict=True)) for r in plotted]
         title = (f"{boat.name}: wind from {args.wind_from_deg:g} deg at {args.wind_mps:g} m/s, "
                  f"rudder {args.rudder_deg:g} deg, sheet {args.sheet_deg:g} deg")
         plot_run(rows, Path(args.plot), title)
