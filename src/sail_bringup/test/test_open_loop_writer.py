@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sail_bringup.cli.open_loop import _ROW, BUFFERS, _ChunkWriter
+from sail_bringup.cli.open_loop import _ROW, BUFFERS, CHUNK_STEPS, EDGE_STEPS, _ChunkWriter, chunk_steps
 
 
 def test_the_chunk_writer_keeps_the_order_and_raises_a_write_error(tmp_path: Path) -> None:
@@ -40,3 +40,16 @@ def test_the_chunk_writer_keeps_the_order_and_raises_a_write_error(tmp_path: Pat
             w.close()
         w.close()  # raised once
     assert sys.getswitchinterval() == interval_s
+
+
+@pytest.mark.parametrize("n", [1, EDGE_STEPS, EDGE_STEPS + 1, 3 * EDGE_STEPS, CHUNK_STEPS, CHUNK_STEPS + 1,
+                               CHUNK_STEPS + EDGE_STEPS + 1, 30000, 30001, 123457])
+def test_chunks_cover_the_run_small_at_both_ends(n: int) -> None:
+    sizes = []
+    while (k := sum(sizes)) < n:
+        sizes.append(chunk_steps(k, n))
+    assert sum(sizes) == n
+    assert all(1 <= m <= CHUNK_STEPS for m in sizes)
+    assert sizes[0] <= EDGE_STEPS and sizes[-1] <= EDGE_STEPS  # little unoverlapped physics or formatting
+    if n >= 4 * CHUNK_STEPS:
+        assert sizes.count(CHUNK_STEPS) >= len(sizes) - 8  # long runs go at the full chunk

@@ -121,7 +121,10 @@ def plot_run(rows: list[dict[str, float]], path: Path, title: str) -> None:
 
 
 CHUNK_STEPS = 2000
-"""Steps advanced (and recorded) per compiled call of :meth:`sail_sim.simulator.Simulator.advance`."""
+"""Steps advanced (and recorded) per compiled call of :meth:`sail_sim.simulator.Simulator.advance`, at most."""
+EDGE_STEPS = 250
+"""The first and the last chunk (:func:`chunk_steps`): the writer has nothing to format while the first
+one is computed, and the last one is formatted after the physics is over."""
 PLOT_POINTS = 20000
 """About how many steps the PNG draws (every step up to twice this many, then every k-th and the last)."""
 PROGRESS_MIN_STEPS = 200_000
@@ -199,6 +202,16 @@ class _ChunkWriter:
             raise error
 
 
+def chunk_steps(k: int, n: int) -> int:
+    """Steps of the chunk from step ``k`` of ``n``: :data:`EDGE_STEPS` first, doubling up to
+    :data:`CHUNK_STEPS`, and a last chunk of :data:`EDGE_STEPS` (any chunking gives the same bits)."""
+    left = n - k
+    m = min(CHUNK_STEPS, left, max(EDGE_STEPS, k))
+    if EDGE_STEPS < left <= m:  # the rest fits in this chunk: leave a small last one
+        m = left - EDGE_STEPS
+    return m
+
+
 def _columns() -> list[int]:
     """The :data:`sail_sim.observables.OUTPUT_COLUMNS` index of each CSV column after ``t``."""
     from sail_sim import observables as ob
@@ -242,7 +255,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             k = 0
             while k < n:
-                m = min(CHUNK_STEPS, n - k)
+                m = chunk_steps(k, n)
                 rec_t, rec = buf = writer.buffer()
                 # the kernel runs without the GIL: meanwhile the writer formats the chunk before
                 done = sim.advance(m, rudder, sheet, buf)
