@@ -59,6 +59,7 @@ def _command_in(argv: Sequence[str]) -> str | None:
         return argv[0]
     return None
 
+
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 BLAS_THREADS_ENV = ("OPENBLAS_NUM_THREADS", "1")

@@ -131,7 +131,7 @@ PROGRESS_MIN_STEPS = 200_000
 """Runs of this many steps or more show a progress bar: about a second of work on the ahead-of-time kernels
 (``bench/startup.py``: 30,000 steps, CSV included, take 0.3 s); shorter ones would only flash one."""
 BUFFERS = 3
-"""Record buffers of :class:`_ChunkWriter`: one being advanced into while the other is formatted."""
+"""Record buffers of :class:`_ChunkWriter`: one advanced into while another is formatted and a third waits."""
 SWITCH_INTERVAL_S = 0.001
 """Python's thread switch interval while the CSV writer runs (:class:`_ChunkWriter`)."""
 _ROW = "%.6f," + ",".join(["%.9g"] * (len(CSV_COLUMNS) - 1)) + "\r\n"
