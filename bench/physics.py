@@ -77,6 +77,7 @@ def main() -> int:
     ap.add_argument("--skip-startup", action="store_true", help="skip the cold/warm start-up measurement")
     args = ap.parse_args()
 
+    from sail_sim.advance import max_threads
     from sail_sim.boat import load_boat
     from sail_sim.environment import environment_from_config
     from sail_sim.integrator import SCRATCH, rk4_step
@@ -144,7 +145,7 @@ def main() -> int:
           f"(Simulator.advance, 20 steps a call, all forces; goal >= {GOAL_BOAT_STEPS:.0e}: ratio "
           f"{bs / GOAL_BOAT_STEPS:.2f}, {'met' if bs >= GOAL_BOAT_STEPS else 'NOT met'})")
     adv_wall = (time.perf_counter() - t0) / k
-    threads = os.cpu_count() or 1
+    threads = max_threads()  # numba's limit: the CPUs this process may use, or NUMBA_NUM_THREADS
     if threads > 1:  # the same batch on every core (Simulator(threads=...), numba's parallel=True; same bits)
         par = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=n, dt_s=0.05, threads=threads)
         par.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)

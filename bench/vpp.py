@@ -22,6 +22,7 @@ import argparse
 import os
 import time
 
+from sail_sim.advance import max_threads
 from sail_sim.boat import load_boat
 from sail_sim.vpp.compare import compare
 from sail_sim.vpp.equilibrium import equilibrium_polar
@@ -50,7 +51,7 @@ def main() -> None:
     print(f"simulation, batched:  {sim.wall_s:7.2f} s; {sim.info['boats_simulated']} boat runs in "
           f"{sim.info['batches']} batches, {sim.info['steps']} batch steps; {sim.n_failed} not converged")
     print(f"  cross-check vs equilibrium: {compare(eq, sim).summary()}")
-    threads = os.cpu_count() or 1
+    threads = max_threads()  # numba's limit: the CPUs this process may use, or NUMBA_NUM_THREADS
     if threads > 1:  # the same batches on every core (Simulator(threads=...): batches of >= 128 boats)
         simulation_polar(boat, VppGrid.from_specs(tws_kn="6", twa_deg="30:180:5"), threads=threads)  # compile/load
         par = simulation_polar(boat, grid, threads=threads)
