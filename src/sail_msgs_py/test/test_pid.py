@@ -32,3 +32,42 @@ def test_rate_window_and_back_calculation() -> None:
     assert (u, applied) == (1.0, 0.05)
     _, _, i_plain = pid_step(1.0, 0.0, 0.0, 1.0, 1.0, 0.1, 0.0, 0.6, 0.0, lo=-0.05, hi=0.05)
     assert i_plain == 0.1 and i_aw == 0.1 + 0.5 * (0.05 - 1.0)
+
+
+def _bits(x: float) -> str:
+    return float(x).hex()  # tells -0.0 from 0.0 and keeps NaN comparable
+
+
+def _numpy_law(e: float, r: float, integral: float, dt_s: float, kp: float, ki: float, kd: float, u_max: float,
+               aw: float, lo: float | None, hi: float | None) -> tuple[float, float, float]:
+    """The law on floats through numpy.clip (as pid_step computed it before its float path)."""
+    u = kp * e + integral - kd * r
+    applied = np.clip(u, -u_max, u_max)
+    if lo is not None and hi is not None:
+        applied = np.clip(applied, lo, hi)
+    new_i = np.clip(integral + (ki * e + aw * (applied - u)) * dt_s, -u_max, u_max)
+    return float(u), float(applied), float(new_i)
+
+
+edge = st.sampled_from([0.0, -0.0, 0.6, -0.6, 0.05, -0.05])
+
+
+@given(st.floats(allow_nan=True, allow_infinity=True) | edge, st.floats(-1.0, 1.0) | edge,
+       st.floats(-0.6, 0.6) | edge, st.floats(-0.7, 0.7) | edge, st.floats(0.0, 0.3) | edge, st.booleans())
+def test_the_float_path_gives_numpys_bits(e: float, r: float, integral: float, lo: float, width: float,
+                                          windowed: bool) -> None:
+    """Floats take a path without numpy.clip: the same bits as numpy.clip on the floats, ties at the
+    limits, signed zeros, an empty window and NaN included."""
+    lo_hi = (lo, lo + abs(width)) if windowed else (None, None)
+    one = pid_step(e, r, integral, 0.1, 1.5, 0.4, 0.8, 0.6, 0.3, *lo_hi)
+    assert all(type(x) is float for x in one)
+    assert [_bits(x) for x in one] == [_bits(x) for x in _numpy_law(e, r, integral, 0.1, 1.5, 0.4, 0.8, 0.6, 0.3,
+                                                                     *lo_hi)]
+
+
+def test_ties_at_the_limits_follow_numpy() -> None:
+    # u = x exactly (e x, kp 1, integral -0.0: signed zeros kept): at a limit, or an empty or reversed window
+    for x, lo, hi in ((-0.0, 0.0, 0.1), (0.0, -0.0, 0.1), (0.1, 0.0, 0.1), (0.05, 0.05, 0.05), (0.2, 0.1, 0.0)):
+        u, applied, _ = pid_step(x, 0.0, -0.0, 0.1, 1.0, 0.0, 0.0, 0.6, 0.0, lo=lo, hi=hi)
+        assert _bits(u) == _bits(x)
+        assert _bits(applied) == _bits(float(np.clip(np.clip(x, -0.6, 0.6), lo, hi))), (x, lo, hi)
