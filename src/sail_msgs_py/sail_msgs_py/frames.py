@@ -178,11 +178,17 @@ def mps_to_knots(mps: Num) -> Num:
 
 def body_to_world_enu(u_fwd: Num, v_left: Num, yaw_enu_rad: Num) -> tuple[Num, Num]:
     """Rotate a planar FLU body vector into ENU by the yaw (rad): returns (east, north)."""
+    if isinstance(u_fwd, float) and isinstance(v_left, float) and isinstance(yaw_enu_rad, float):  # math, same bits
+        cf, sf = math.cos(yaw_enu_rad), math.sin(yaw_enu_rad)
+        return float(cf * u_fwd - sf * v_left), float(sf * u_fwd + cf * v_left)
     c, s = np.cos(yaw_enu_rad), np.sin(yaw_enu_rad)
     return _out(c * u_fwd - s * v_left), _out(s * u_fwd + c * v_left)  # type: ignore[return-value]
 
 
 def world_enu_to_body(east: Num, north: Num, yaw_enu_rad: Num) -> tuple[Num, Num]:
     """Rotate a planar ENU vector into FLU body axes by the yaw (rad): returns (forward, left)."""
+    if isinstance(east, float) and isinstance(north, float) and isinstance(yaw_enu_rad, float):  # math, same bits
+        cf, sf = math.cos(yaw_enu_rad), math.sin(yaw_enu_rad)
+        return float(cf * east + sf * north), float(-sf * east + cf * north)
     c, s = np.cos(yaw_enu_rad), np.sin(yaw_enu_rad)
     return _out(c * east + s * north), _out(-s * east + c * north)  # type: ignore[return-value]

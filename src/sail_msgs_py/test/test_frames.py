@@ -143,3 +143,18 @@ def test_body_to_world_known() -> None:
     # Facing north (yaw pi/2), moving forward goes north; moving left goes west.
     assert f.body_to_world_enu(1.0, 0.0, math.pi / 2) == pytest.approx((0.0, 1.0), abs=1e-12)
     assert f.body_to_world_enu(0.0, 1.0, math.pi / 2) == pytest.approx((-1.0, 0.0), abs=1e-12)
+
+
+@given(st.floats(-50.0, 50.0), st.floats(-50.0, 50.0), st.floats(-10.0, 10.0))
+def test_planar_rotations_of_floats_match_the_array_path(a: float, b: float, yaw: float) -> None:
+    """Floats take a math path (plain floats out); arrays numpy's. Both are the same rotation, to
+    rounding (bit for bit where numpy's cos/sin are the C library's, as on x86-64 without AVX-512)."""
+    for fn in (f.body_to_world_enu, f.world_enu_to_body):
+        one = fn(a, b, yaw)
+        arr = fn(np.array([a]), np.array([b]), np.array([yaw]))
+        assert all(type(v) is float for v in one)
+        for x, y in zip(one, arr, strict=True):
+            assert math.isclose(x, float(y[0]), rel_tol=1e-14, abs_tol=1e-12)
+    e, n = f.body_to_world_enu(a, b, yaw)
+    fwd, left = f.world_enu_to_body(e, n, yaw)
+    assert math.isclose(fwd, a, abs_tol=1e-12) and math.isclose(left, b, abs_tol=1e-12)
