@@ -33,6 +33,7 @@
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-mcap-ros2-support-pip</test_depend>
 
   <export>

@@ -4,8 +4,9 @@ Discrete-event loop on the physics grid ``t_k = k * dt`` (the simulator's step):
 
 1. the sensor emulators that are due sample the ground truth (``Simulator.outputs()`` is only
    computed when a sensor or a trajectory row needs it), through the values ``sim_node`` publishes
-   (:func:`sail_sim.sensors.truth.truth_from_sim_outputs`), and their readings reach the pilot as the
-   pilot nodes read them from the sensor topics (:func:`sail_msgs_py.msgconv.through_wire`);
+   (:func:`sail_sim.sensors.truth.published_truth`, which a trajectory row due at the same step reuses),
+   and their readings reach the pilot as the pilot nodes read them from the sensor topics
+   (:func:`sail_msgs_py.msgconv.through_wire`);
 2. the pilot runs the tasks whose timestamps have passed (:meth:`sail_pilot.pilot.Pilot.run_due`),
    reading the newest unread readings and writing rudder and sheet commands;
 3. every ``trajectory_period_s`` a row goes to ``trajectory.csv`` and the run metrics are updated;
@@ -76,11 +77,14 @@ class _Run:
             self.summary_builder.add_event(ev.stamp_s, row["kind"], getattr(ev, "index", None))
 
     # -- rows -----------------------------------------------------------------------------------------
-    def _row(self, t_s: float, out: Any) -> None:
+    def _row(self, t_s: float, out: Any, truth: Any = None) -> None:
+        """A trajectory row at ``t_s`` from the outputs ``out`` and what sim_node publishes of them
+        (``truth``, a :class:`~sail_sim.sensors.truth.PublishedTruth`; computed here when not given)."""
         from sail_sim.sensors.truth import published_truth
 
         pilot = self.w.pilot
-        truth = published_truth(out, 0, t_s)  # what sim_node publishes, and the graph's monitor summarises
+        if truth is None:
+            truth = published_truth(out, 0, t_s)  # what sim_node publishes, and the graph's monitor summarises
         o = truth.odom
         r = self.summary_builder.add_row(o.t_s, o.east_m, o.north_m, o.rpy_rad[2], o.vel_ground_enu_mps,
                                          truth.true_wind_enu_mps)
@@ -129,7 +133,7 @@ class _Run:
 
         from sail_msgs_py.msgconv import quantize_s, through_wire
         from sail_sim.divergence import DivergenceGuard
-        from sail_sim.sensors.truth import truth_from_sim_outputs
+        from sail_sim.sensors.truth import published_truth
 
         w, opts = self.w, self.opts
         sim, suite, pilot, port, latch = w.sim, w.sensors, w.pilot, w.port, w.latch
@@ -144,12 +148,12 @@ class _Run:
         while True:
             t = quantize_s(k * dt)  # the clock of the graph's lock-step: integer ns
             row_due = k % traj_every == 0 or k == n_steps
-            out = None
+            out = truth = None
             if suite_next <= t + 1e-9:
                 out = sim.outputs()
+                truth = published_truth(out, 0, t)  # what sim_node publishes: the sensors' truth, and the row's
                 # the readings as the pilot nodes read them back from the sensor topics
-                port.push(*(None if r is None else through_wire(r)
-                            for r in suite.sample(truth_from_sim_outputs(out, 0, t))))
+                port.push(*(None if r is None else through_wire(r) for r in suite.sample(truth.sample())))
                 suite_next = suite.next_event_s()
                 k_suite = -1
             if pilot_next <= t:
@@ -159,7 +163,7 @@ class _Run:
                 self._drain()
             done = pilot.done and opts.stop_when_done
             if row_due or done:
-                self._row(t, out if out is not None else sim.outputs())
+                self._row(t, out if out is not None else sim.outputs(), truth)
             self.t_end_s = t
             if done or k == n_steps:
                 break
@@ -206,15 +210,21 @@ class _Run:
 def _first_step_due(t_due_s: float, k: int, dt_s: float, slack_s: float) -> int:
     """The first step index after ``k`` whose clock ``quantize_s(j dt)`` reaches ``t_due_s - slack_s``.
 
-    The same test the loop makes at each step (monotone in ``j``), started a little early and walked up.
+    The same test the loop makes at each step (monotone in ``j``), started at the nearest step and
+    walked down or up: an event on the step grid costs two tests.
     """
     from sail_msgs_py.msgconv import quantize_s
 
     if not math.isfinite(t_due_s):
         return sys.maxsize
-    j = max(k + 1, math.floor(t_due_s / dt_s) - 2)
-    while t_due_s > quantize_s(j * dt_s) + slack_s:
+    j = max(k + 1, round(t_due_s / dt_s))
+    if t_due_s > quantize_s(j * dt_s) + slack_s:
         j += 1
+        while t_due_s > quantize_s(j * dt_s) + slack_s:
+            j += 1
+        return j
+    while j - 1 > k and not t_due_s > quantize_s((j - 1) * dt_s) + slack_s:
+        j -= 1
     return j
 
 
