@@ -6,10 +6,11 @@ import itertools
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from sail_bringup.engine.metrics import ManeuverDetector, RunMetrics, cross_track_m, vmg_towards
-from sail_bringup.engine.outputs import TRAJECTORY_COLUMNS, EventWriter, TrajectoryWriter, write_summary
+from sail_bringup.engine.outputs import TRAJECTORY_COLUMNS, EventWriter, TrajectoryWriter, _fmt, write_summary
 from sail_bringup.engine.plots import Decimator
 from sail_bringup.engine.registry import ENGINES, get_engine, register_engine
 from sail_bringup.errors import UsageError
@@ -71,6 +72,26 @@ def test_trajectory_and_events_csv(tmp_path: Path) -> None:
     ev.close()
     assert (tmp_path / "events.csv").read_text().splitlines() == ["stamp_s,kind,detail", "12.35,tack,from=10; to=20"]
     assert ev.counts == {"tack": 1}
+
+
+@pytest.mark.parametrize("special", [math.nan, -math.nan, math.inf, -math.inf, np.float64("nan"), np.float64(2.5)])
+@pytest.mark.parametrize("mode", ["upwind", "reinforce"])  # a mode name holding "inf" takes the slow path
+def test_trajectory_rows_are_formatted_field_by_field_bytes(tmp_path: Path, special: float, mode: str) -> None:
+    """A row is written in one format call; its bytes are those of formatting each field (_fmt: any
+    non-finite float as ``nan``), for NaN, infinities, numpy floats, in every column."""
+    w = TrajectoryWriter(tmp_path / "trajectory.csv")
+    want = []
+    for col, fmt in TRAJECTORY_COLUMNS:
+        if fmt == "{}" or fmt == "{:d}":
+            continue
+        row = {name: 0.1 * i for i, (name, _) in enumerate(TRAJECTORY_COLUMNS)}
+        row.update(mode=mode, wp_index=3)
+        row[col] = special
+        w.write(row)
+        want.append(",".join(_fmt(f, row[n]) for n, f in TRAJECTORY_COLUMNS))
+    w.close()
+    assert (tmp_path / "trajectory.csv").read_text().splitlines()[1:] == want
+    assert any("nan" in line for line in want) == (not math.isfinite(special))
 
 
 def test_summary_is_byte_stable(tmp_path: Path) -> None:

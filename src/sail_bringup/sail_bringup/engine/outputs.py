@@ -54,11 +54,20 @@ class TrajectoryWriter:
         self._f: TextIO = self.path.open("w", newline="", buffering=1 << 16)
         self._names = [c for c, _ in TRAJECTORY_COLUMNS]
         self._fmts = [f for _, f in TRAJECTORY_COLUMNS]
+        self._line = ",".join(self._fmts) + "\n"
         self._f.write(",".join(self._names) + "\n")
         self.rows = 0
 
     def write(self, row: Mapping[str, Any]) -> None:
-        self._f.write(",".join(_fmt(f, row[n]) for n, f in zip(self._names, self._fmts, strict=True)) + "\n")
+        """One row. Python already formats a NaN as ``nan``, so a row is one ``str.format``; one with an
+        infinity (``nan`` here, as :func:`_fmt` writes it) or a value its format rejects goes field by field."""
+        try:
+            line = self._line.format(*[row[n] for n in self._names])
+        except (TypeError, ValueError):
+            line = "inf"
+        if "inf" in line:
+            line = ",".join(_fmt(f, row[n]) for n, f in zip(self._names, self._fmts, strict=True)) + "\n"
+        self._f.write(line)
         self.rows += 1
 
     def close(self) -> None:
