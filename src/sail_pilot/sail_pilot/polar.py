@@ -111,6 +111,9 @@ class Polar:
         if not np.any(np.isfinite(self.speed_mps)):
             raise PolarError(f"{source}: boat_speed_mps has no converged cell")
         self.sheet = None if sheet_rad is None else _grid("sheet_rad", source, sheet_rad, (n, m))
+        if self.sheet is not None:
+            self.sheet.flags.writeable = False  # read-only, so that has_sheet is computed once
+        self._has_sheet = self.sheet is not None and bool(np.any(np.isfinite(self.sheet)))
         self.extra = dict(extra or {})
         self.boat, self.method, self.model_version = boat, method, model_version
         self.vmg: list[VmgRow] = list(vmg) if vmg else self._vmg_from_grid()
@@ -265,7 +268,8 @@ class Polar:
 
     @property
     def has_sheet(self) -> bool:
-        return self.sheet is not None and bool(np.any(np.isfinite(self.sheet)))
+        """True when the file gives a sheet trim in at least one cell (the sail controller asks every tick)."""
+        return self._has_sheet
 
     def sheet_rad(self, tws_mps: float, twa_rad: float) -> float:
         """Best sheet limit (rad) at (TWS, TWA); NaN when the file has no trim there."""

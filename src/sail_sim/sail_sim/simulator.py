@@ -349,7 +349,8 @@ class Simulator:
                 if first_out_of_bounds(self.state, BOUNDS) >= 0:
                     return k + 1
             return n
-        self._env_now()  # the constant base wind and current, computed once as step() does
+        if self._wind_base is None or self._cur_const is None:
+            self._env_now()  # the constant base wind and current, computed once as step() does
         assert self._wind_base is not None and self._cur_const is not None
         if e.wind.gusts is None:
             gs = gd = _NO_GUSTS
