@@ -25,6 +25,7 @@ the grid, and are interpolated linearly in TWS.
 
 from __future__ import annotations
 
+import bisect
 import csv
 import json
 import math
@@ -82,6 +83,34 @@ def _reef(doc: dict[str, Any], src: str, shape: tuple[int, int]) -> np.ndarray |
     return _grid("vpp.reef", src, reef, shape)
 
 
+def interp1(x: float, xs: list[float], ys: list[float]) -> float:
+    """``float(numpy.interp(x, xs, ys))`` for one float, bit for bit, without numpy's per-call cost.
+
+    ``xs`` strictly increasing (at least one point). numpy's steps: NaN stays NaN, held at the ends,
+    ``ys[j]`` on a grid point, else ``slope * (x - xs[j]) + ys[j]`` (and, if that is NaN, from the right
+    end of the interval).
+    """
+    n = len(xs)
+    if n == 1:  # numpy: fp[0] whatever x is, NaN included
+        return ys[0]
+    if x != x:
+        return x
+    if x < xs[0]:
+        return ys[0]
+    if x > xs[-1]:
+        return ys[-1]
+    j = bisect.bisect_right(xs, x) - 1  # xs[j] <= x < xs[j + 1], or j = n - 1 at the last point
+    if j == n - 1 or xs[j] == x:
+        return ys[j]
+    slope = (ys[j + 1] - ys[j]) / (xs[j + 1] - xs[j])
+    y = slope * (x - xs[j]) + ys[j]
+    if y != y:
+        y = slope * (x - xs[j + 1]) + ys[j + 1]
+        if y != y and ys[j] == ys[j + 1]:
+            y = ys[j]
+    return y
+
+
 class Polar:
     """Boat speed (and trim) over a (TWS, TWA) grid; see the module docstring."""
 
@@ -92,8 +121,8 @@ class Polar:
                  model_version: str = "", source: str = "<memory>",
                  sail_sets: Sequence[Sequence[str]] | None = None, reef: Any = None) -> None:
         self.source = source
-        self.tws_mps = np.asarray(tws_mps, dtype=float)
-        self.twa_rad = np.asarray(twa_rad, dtype=float)
+        self.tws_mps = np.array(tws_mps, dtype=float)  # copies, read-only below: the lookups keep lists of them
+        self.twa_rad = np.array(twa_rad, dtype=float)
         n, m = self.tws_mps.size, self.twa_rad.size
         if self.tws_mps.ndim != 1 or n < 1 or not np.all(np.isfinite(self.tws_mps)) or np.any(self.tws_mps < 0):
             raise PolarError(f"{source}: tws_mps must be a non-empty list of finite speeds >= 0 m/s")
@@ -129,7 +158,10 @@ class Polar:
         """The fastest reef factor per cell (fraction of full hoist, 1 = full sail); None: not in the file."""
         if self.reef is not None and np.any(np.isfinite(self.reef) & ((self.reef < 0.0) | (self.reef > 1.0))):
             raise PolarError(f"{source}: vpp.reef must hold fractions of full hoist in [0, 1]")
-        self._vmg_tables: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self._vmg_tables: dict[str, tuple[list[float], list[float]]] = {}
+        self.tws_mps.flags.writeable = self.twa_rad.flags.writeable = False
+        self._tws_list: list[float] = self.tws_mps.tolist()
+        self._twa_list: list[float] = self.twa_rad.tolist()
 
     # -- reading ----------------------------------------------------------------------------------
     @classmethod
@@ -241,18 +273,19 @@ class Polar:
 
     # -- lookups ----------------------------------------------------------------------------------
     @staticmethod
-    def _bracket(grid: np.ndarray, x: float) -> tuple[int, int, float]:
-        if grid.size == 1 or x <= grid[0]:
+    def _bracket(grid: list[float], x: float) -> tuple[int, int, float]:
+        """(lo, hi, fraction) of ``x`` in the increasing ``grid``, held at its ends."""
+        if len(grid) == 1 or x <= grid[0]:
             return 0, 0, 0.0
         if x >= grid[-1]:
-            return grid.size - 1, grid.size - 1, 0.0
-        hi = int(np.searchsorted(grid, x, side="right"))
+            return len(grid) - 1, len(grid) - 1, 0.0
+        hi = bisect.bisect_right(grid, x)  # numpy.searchsorted(grid, x, side="right")
         lo = hi - 1
         return lo, hi, (x - grid[lo]) / (grid[hi] - grid[lo])
 
     def _interp(self, arr: np.ndarray, tws_mps: float, twa_rad: float) -> float:
-        i0, i1, fi = self._bracket(self.tws_mps, float(tws_mps))
-        j0, j1, fj = self._bracket(self.twa_rad, abs(math.remainder(float(twa_rad), 2.0 * math.pi)))
+        i0, i1, fi = self._bracket(self._tws_list, float(tws_mps))
+        j0, j1, fj = self._bracket(self._twa_list, abs(math.remainder(float(twa_rad), 2.0 * math.pi)))
         num = den = 0.0
         for i, wi in ((i0, 1.0 - fi), (i1, fi)):
             for j, wj in ((j0, 1.0 - fj), (j1, fj)):
@@ -298,11 +331,11 @@ class Polar:
         table = self._vmg_tables.get(attr)
         if table is None:  # built once per column (lookups run on every pilot tick)
             pts = sorted((r.tws_mps, getattr(r, attr)) for r in self.vmg if math.isfinite(getattr(r, attr)))
-            table = self._vmg_tables[attr] = (np.array([p[0] for p in pts]), np.array([p[1] for p in pts]))
+            table = self._vmg_tables[attr] = ([float(p[0]) for p in pts], [float(p[1]) for p in pts])
         xs, ys = table
-        if xs.size == 0:
+        if not xs:
             return math.nan
-        return float(np.interp(float(tws_mps), xs, ys))
+        return interp1(float(tws_mps), xs, ys)
 
     def best_upwind_twa_rad(self, tws_mps: float) -> float:
         """True wind angle of the best upwind VMG (rad, > 0) at ``tws_mps``; NaN if unknown."""

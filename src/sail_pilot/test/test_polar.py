@@ -5,10 +5,13 @@ from __future__ import annotations
 import json
 import math
 
+import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from sail_pilot.errors import PolarError
-from sail_pilot.polar import Polar
+from sail_pilot.polar import Polar, interp1
 
 CSV = """tws_mps,30,45,90,150,180
 2,,1.0,2.0,1.5,1.0
@@ -131,3 +134,40 @@ def test_bad_json_and_paths(tmp_path) -> None:
         Polar.load(tmp_path / "empty")
     with pytest.raises(PolarError, match="does not exist"):
         Polar.load(tmp_path / "nope.csv")
+
+
+def _bits(x: float) -> str:
+    return float(x).hex()
+
+
+_val = st.floats(-1e3, 1e3) | st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -0.0])
+
+
+@given(st.lists(st.floats(-50.0, 50.0), min_size=1, max_size=8, unique=True), st.data())
+def test_interp1_gives_numpys_bits(xs: list[float], data: st.DataObject) -> None:
+    """The polar's one-point interpolation against numpy.interp: inside, at the grid points, beyond the
+    ends, NaN and infinite abscissae, non-finite ordinates, a single point."""
+    xs = sorted(xs)
+    ys = data.draw(st.lists(_val, min_size=len(xs), max_size=len(xs)))
+    x = data.draw(st.sampled_from(xs) | st.floats(-60.0, 60.0) | st.sampled_from([math.nan, math.inf, -math.inf]))
+    assert _bits(interp1(x, xs, ys)) == _bits(float(np.interp(x, np.array(xs), np.array(ys))))
+
+
+@given(st.floats(0.0, 30.0) | st.sampled_from([0.0, 2.0, 6.0, 12.0]), st.floats(-7.0, 7.0))
+def test_bilinear_lookup_matches_a_numpy_searchsorted_bracket(tws: float, twa_rad: float) -> None:
+    """Polar lookups bracket the grid with bisect on lists: the same cells and weights as numpy's
+    searchsorted on the arrays (the code before), so the same bits."""
+    twa = np.radians([30.0, 45.0, 60.0, 90.0, 120.0, 150.0, 180.0])
+    p = Polar([2.0, 4.0, 6.0, 8.0, 12.0], twa, np.outer([1.0, 2.0, 3.0, 3.5, 4.0], np.ones(twa.size)))
+
+    def bracket(grid: np.ndarray, x: float) -> tuple[int, int, float]:
+        if grid.size == 1 or x <= grid[0]:
+            return 0, 0, 0.0
+        if x >= grid[-1]:
+            return grid.size - 1, grid.size - 1, 0.0
+        hi = int(np.searchsorted(grid, x, side="right"))
+        return hi - 1, hi, float((x - grid[hi - 1]) / (grid[hi] - grid[hi - 1]))
+
+    a = abs(math.remainder(twa_rad, 2.0 * math.pi))
+    assert p._bracket(p._tws_list, tws) == bracket(p.tws_mps, tws)
+    assert p._bracket(p._twa_list, a) == bracket(p.twa_rad, a)
