@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any, Protocol
 
 from sail_msgs_py.readings import GpsReading, ImuReading, WindReading
@@ -109,7 +109,9 @@ class PilotStatus:
     sheet_source: str
 
     def as_row(self) -> dict[str, Any]:
-        return asdict(self)
+        """The fields by name, in order (what ``dataclasses.asdict`` gives for these flat values, without
+        its deep copy)."""
+        return {name: getattr(self, name) for name in self.__slots__}
 
 
 class Pilot:

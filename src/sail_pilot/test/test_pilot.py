@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -154,6 +155,9 @@ def test_no_sensors_yet_is_safe_and_a_task_cost_overrun_is_reported() -> None:
     evs = pilot.drain_events()
     assert [(e.kind, e.task, e.reason) for e in evs] == [("watchdog", "rudder", "duration")]
     assert math.isnan(pilot.status(0.0).east_m)
+    status = pilot.status(0.0)
+    row = status.as_row()  # the log task's CSV row: every field, in order, as dataclasses.asdict gives it
+    assert list(row) == [f.name for f in dataclasses.fields(status)] and row == dataclasses.asdict(status)
 
 
 def test_pilot_config_from_dict_names_bad_fields() -> None:
