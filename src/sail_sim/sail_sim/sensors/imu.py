@@ -85,22 +85,22 @@ class ImuEmulator:
         if not self._clock.take(truth.t_s):
             return None
         cfg = self.config
-        n = self._rng.standard_normal(10)
+        n = self._rng.standard_normal(10).tolist()  # the same draws, as Python floats
         if cfg.heading_bias_walk_radps > 0.0 and self._last_t_s is not None:
             dt = max(truth.t_s - self._last_t_s, 0.0)
-            self._bias_walk_rad += cfg.heading_bias_walk_radps * math.sqrt(dt) * float(n[9])
+            self._bias_walk_rad += cfg.heading_bias_walk_radps * math.sqrt(dt) * n[9]
         self._last_t_s = truth.t_s
-        yaw = truth.yaw_enu_rad + self.heading_bias_rad + cfg.heading_sigma_rad * float(n[0])
+        yaw = truth.yaw_enu_rad + self.heading_bias_rad + cfg.heading_sigma_rad * n[0]
         yaw = (yaw + math.pi) % (2.0 * math.pi) - math.pi
-        roll = truth.roll_rad + cfg.attitude_sigma_rad * float(n[1])
-        pitch = truth.pitch_rad + cfg.attitude_sigma_rad * float(n[2])
+        roll = truth.roll_rad + cfg.attitude_sigma_rad * n[1]
+        pitch = truth.pitch_rad + cfg.attitude_sigma_rad * n[2]
         bx, by, bz = cfg.gyro_bias_flu_radps
         gs = cfg.gyro_sigma_radps
         wp, wq, wr = truth.body_rates_flu()
-        gyro = (wp + bx + gs * float(n[3]), wq + by + gs * float(n[4]), wr + bz + gs * float(n[5]))
+        gyro = (wp + bx + gs * n[3], wq + by + gs * n[4], wr + bz + gs * n[5])
         fx, fy, fz = specific_force_flu(truth, cfg.gravity_mps2)
         a_s = cfg.accel_sigma_mps2
-        accel = (fx + a_s * float(n[6]), fy + a_s * float(n[7]), fz + a_s * float(n[8]))
+        accel = (fx + a_s * n[6], fy + a_s * n[7], fz + a_s * n[8])
         return ImuReading(
             truth.t_s, yaw, pitch_rad=pitch, roll_rad=roll, gyro_flu_radps=gyro, accel_flu_mps2=accel,
             yaw_sigma_rad=max(cfg.heading_sigma_rad, 1e-6),
