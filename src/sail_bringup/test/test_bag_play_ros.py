@@ -7,6 +7,7 @@ import re
 import signal
 import sys
 import time
+import uuid
 from pathlib import Path
 
 import numpy as np
@@ -64,6 +65,15 @@ def navsat_bag(path: Path, duration_s: float, rate_hz: float, topic: str = "/gps
     return stamps
 
 
+@pytest.fixture
+def ns() -> str:
+    """A namespace of this test's own for the topics it plays. The tests of one xdist worker share a
+    ROS_DOMAIN_ID: a process of an earlier test still subscribed to a plain ``/gps/fix`` (in its DDS
+    teardown, say) would count as the player's subscriber, so the player could play and finish before
+    this test's subscriber has matched."""
+    return f"/t{uuid.uuid4().hex[:12]}"
+
+
 def start_sub(node_procs, tmp_path: Path, count: int, *args: str, name: str = "sub", topic: str = "/gps/fix"):
     out = tmp_path / f"{name}.json"
     proc = node_procs.start_python(name, "bag_procs", ["sub", "--topic", topic, "--count", str(count),
@@ -98,10 +108,10 @@ def timing_errors_ms(stamps_ns: np.ndarray, got: np.ndarray, rate: float) -> np.
     return np.abs(offset - np.median(offset)) / 1e6
 
 
-def test_20s_bag_at_rate_5_delivers_everything_in_order(node_procs, tmp_path: Path) -> None:
+def test_20s_bag_at_rate_5_delivers_everything_in_order(node_procs, tmp_path: Path, ns: str) -> None:
     """Completeness and order only: the play time and the arrival timing are measured by bench/bag.py."""
-    stamps = navsat_bag(tmp_path / "b20", 20.0, 100.0)
-    sub, out = start_sub(node_procs, tmp_path, len(stamps))
+    stamps = navsat_bag(tmp_path / "b20", 20.0, 100.0, topic=f"{ns}/gps/fix")
+    sub, out = start_sub(node_procs, tmp_path, len(stamps), topic=f"{ns}/gps/fix")
     player = play(node_procs, tmp_path / "b20", "--rate", "5")
     assert player.wait(60.0) == 0, player.tail()
     assert sub.wait(30.0) == 0
@@ -110,9 +120,9 @@ def test_20s_bag_at_rate_5_delivers_everything_in_order(node_procs, tmp_path: Pa
     assert played_seconds(player) > 0.0
 
 
-def test_handmade_mcap_from_another_tool_plays(node_procs, tmp_path: Path) -> None:
-    mcap = make_handmade_mcap(tmp_path / "foreign" / "capture.mcap", count=200, rate_hz=100.0)
-    sub, out = start_sub(node_procs, tmp_path, 200)
+def test_handmade_mcap_from_another_tool_plays(node_procs, tmp_path: Path, ns: str) -> None:
+    mcap = make_handmade_mcap(tmp_path / "foreign" / "capture.mcap", count=200, rate_hz=100.0, topic=f"{ns}/gps/fix")
+    sub, out = start_sub(node_procs, tmp_path, 200, topic=f"{ns}/gps/fix")
     player = play(node_procs, mcap.parent, "--rate", "2", "--exclude", "^/cmd/")
     assert player.wait(60.0) == 0, player.tail()
     assert sub.wait(30.0) == 0
@@ -121,22 +131,22 @@ def test_handmade_mcap_from_another_tool_plays(node_procs, tmp_path: Path) -> No
     assert "played 200 messages on 1 topics" in player.log_text()
 
 
-def test_sqlite3_rosbag2_bag_plays(node_procs, tmp_path: Path) -> None:
-    navsat_bag(tmp_path / "db3bag", 1.0, 100.0, storage="sqlite3")
+def test_sqlite3_rosbag2_bag_plays(node_procs, tmp_path: Path, ns: str) -> None:
+    navsat_bag(tmp_path / "db3bag", 1.0, 100.0, topic=f"{ns}/gps/fix", storage="sqlite3")
     assert list((tmp_path / "db3bag").glob("*.db3"))
-    sub, out = start_sub(node_procs, tmp_path, 100)
+    sub, out = start_sub(node_procs, tmp_path, 100, topic=f"{ns}/gps/fix")
     player = play(node_procs, tmp_path / "db3bag", "--rate", "4")
     assert player.wait(60.0) == 0, player.tail()
     assert sub.wait(30.0) == 0
     assert received(out)[:, 0].tolist() == list(range(100))
 
 
-def test_clock_remap_and_start_offset(node_procs, tmp_path: Path) -> None:
-    stamps = navsat_bag(tmp_path / "b2", 3.0, 100.0, seed=3)
-    sub, out = start_sub(node_procs, tmp_path, 300, topic="/replayed/fix")
+def test_clock_remap_and_start_offset(node_procs, tmp_path: Path, ns: str) -> None:
+    stamps = navsat_bag(tmp_path / "b2", 3.0, 100.0, topic=f"{ns}/gps/fix", seed=3)
+    sub, out = start_sub(node_procs, tmp_path, 300, topic=f"{ns}/replayed/fix")
     clk, clk_out = start_sub(node_procs, tmp_path, 100000, "--kind", "clock", "--qos", "best_effort",
                              "--idle-timeout", "3", name="clock", topic=topics.CLOCK.name)
-    player = play(node_procs, tmp_path / "b2", "--remap", "/gps/fix:=/replayed/fix", "--start-offset", "1.0",
+    player = play(node_procs, tmp_path / "b2", "--remap", f"{ns}/gps/fix:={ns}/replayed/fix", "--start-offset", "1.0",
                   "--clock", "50")
     assert player.wait(60.0) == 0, player.tail()
     assert sub.wait(30.0) == 0 and clk.wait(30.0) == 0
@@ -149,9 +159,9 @@ def test_clock_remap_and_start_offset(node_procs, tmp_path: Path) -> None:
     assert stamps[0] + 0.95e9 <= clock[0, 0] and clock[-1, 0] <= stamps[-1] + 0.1e9
 
 
-def test_loop_until_sigint(node_procs, tmp_path: Path) -> None:
-    navsat_bag(tmp_path / "short", 0.5, 100.0)
-    sub, out = start_sub(node_procs, tmp_path, 120)
+def test_loop_until_sigint(node_procs, tmp_path: Path, ns: str) -> None:
+    navsat_bag(tmp_path / "short", 0.5, 100.0, topic=f"{ns}/gps/fix")
+    sub, out = start_sub(node_procs, tmp_path, 120, topic=f"{ns}/gps/fix")
     player = play(node_procs, tmp_path / "short", "--loop", "--rate", "2")
     assert sub.wait(30.0) == 0
     player.signal(signal.SIGINT)
