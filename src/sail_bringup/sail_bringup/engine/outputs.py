@@ -63,9 +63,10 @@ class TrajectoryWriter:
         infinity (``nan`` here, as :func:`_fmt` writes it) or a value its format rejects goes field by field."""
         try:
             line = self._line.format(*[row[n] for n in self._names])
+            whole = "inf" not in line
         except (TypeError, ValueError):
-            line = "inf"
-        if "inf" in line:
+            whole = False
+        if not whole:
             line = ",".join(_fmt(f, row[n]) for n, f in zip(self._names, self._fmts, strict=True)) + "\n"
         self._f.write(line)
         self.rows += 1
