@@ -30,6 +30,19 @@ def _qos(kind: str, depth: int, latched: bool = False):
     return QoSProfile(depth=depth, reliability=rel, durability=dur)
 
 
+def _subscribers_ready(node, pubr, args: argparse.Namespace) -> bool:
+    """At least ``--min-subs`` matched; with ``--wait-node``, also a subscription of that node discovered
+    on the topic and every discovered subscription matched (so a stray subscriber of the same topic in
+    the domain cannot be the one that lets the publishing start)."""
+    matched = pubr.get_subscription_count()
+    if matched < args.min_subs:
+        return False
+    if args.wait_node is None:
+        return True
+    infos = node.get_subscriptions_info_by_topic(args.topic)
+    return any(i.node_name == args.wait_node for i in infos) and matched >= len(infos)
+
+
 def pub(args: argparse.Namespace) -> int:
     import rclpy
     from sensor_msgs.msg import NavSatFix
@@ -40,7 +53,7 @@ def pub(args: argparse.Namespace) -> int:
         node = rclpy.create_node("bag_test_pub")
         pubr = node.create_publisher(NavSatFix, args.topic, _qos(args.qos, args.depth))
         deadline = time.monotonic() + args.wait_subs
-        while pubr.get_subscription_count() < args.min_subs and time.monotonic() < deadline:
+        while not _subscribers_ready(node, pubr, args) and time.monotonic() < deadline:
             time.sleep(0.01)
         time.sleep(args.settle)
         msg = NavSatFix()
@@ -75,6 +88,7 @@ def pub(args: argparse.Namespace) -> int:
 
 def sub(args: argparse.Namespace) -> int:
     import rclpy
+    from rclpy.executors import ExternalShutdownException
     from sensor_msgs.msg import NavSatFix
 
     from sail_msgs_py.rosutil import ros_session
@@ -107,7 +121,7 @@ def sub(args: argparse.Namespace) -> int:
                     last = now
                 elif (got and now - last > args.idle_timeout) or (not got and now - start > args.start_timeout):
                     break
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, ExternalShutdownException):  # stopped by a signal: write what arrived
             pass
         node.destroy_node()
     with open(args.out, "w") as fh:
@@ -126,6 +140,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--depth", type=int, default=100)
     p.add_argument("--wait-subs", type=float, default=10.0)
     p.add_argument("--min-subs", type=int, default=1)
+    p.add_argument("--wait-node", default=None,
+                   help="pub: also wait until this node's subscription is discovered and all are matched")
     p.add_argument("--settle", type=float, default=0.3)
     p.add_argument("--linger", type=float, default=5.0)
     p.add_argument("--idle-timeout", type=float, default=10.0, help="sub: stop this long after the last message")

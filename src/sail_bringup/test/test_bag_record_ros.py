@@ -53,10 +53,14 @@ def check_fields(decoded: list, n: int) -> None:
 
 @pytest.mark.slow
 def test_10000_messages_at_1khz_all_recorded_and_readable(node_procs, tmp_path: Path) -> None:
+    from sail_bringup.bag.recorder_node import NODE_NAME as RECORDER_NODE_NAME
+
     out = tmp_path / "bag10k"
     rec = start_recorder(node_procs, out, "--topics", topics.GPS_FIX.name)
+    # the contract's topic name (the recorder stores it): wait for the recorder itself, not any subscriber
+    # of /gps/fix that another test of this worker (same ROS_DOMAIN_ID) may still have
     pub = start_pub(node_procs, "--topic", topics.GPS_FIX.name, "--count", "10000", "--rate", "1000",
-                    "--qos", "reliable", "--depth", "100")
+                    "--qos", "reliable", "--depth", "100", "--wait-node", RECORDER_NODE_NAME)
     assert pub.wait(60.0) == 0, pub.tail()
     assert re.search(r"published 10000 in", pub.log_text())
     assert stop(rec) == 0, rec.tail()
