@@ -105,6 +105,33 @@ def _enu_basis(lat0_rad: float, lon0_rad: float) -> tuple[tuple[float, float, fl
     return ((-so, co, 0.0), (-sl * co, -sl * so, cl), (cl * co, cl * so, sl))
 
 
+_Vec3 = tuple[float, float, float]
+_Origin = tuple[float, float, tuple[_Vec3, ...], _Vec3]
+_ORIGINS: dict[tuple[float, float], _Origin] = {}
+_ORIGINS_MAX = 64
+
+
+def _origin(origin_lat_deg: float, origin_lon_deg: float) -> _Origin:
+    """(lat0, lon0 in rad, the ENU basis, the origin in ECEF) of a checked WGS-84 origin, remembered per
+    origin: a mission converts every fix around the same one. Zeros are not remembered (0.0 and -0.0 are
+    equal keys whose results differ in the sign of a zero), nor unhashable numbers (0-d arrays)."""
+    key: tuple[float, float] | None = (origin_lat_deg, origin_lon_deg)
+    try:
+        got = _ORIGINS.get(key)  # type: ignore[arg-type]
+    except TypeError:
+        key, got = None, None
+    if got is not None:
+        return got
+    _check_latlon("origin", origin_lat_deg, origin_lon_deg)
+    lat0, lon0 = math.radians(origin_lat_deg), math.radians(origin_lon_deg)
+    got = (lat0, lon0, _enu_basis(lat0, lon0), _geodetic_to_ecef(lat0, lon0, xp=_Math))
+    if key is not None and origin_lat_deg != 0.0 and origin_lon_deg != 0.0:
+        if len(_ORIGINS) >= _ORIGINS_MAX:
+            _ORIGINS.clear()
+        _ORIGINS[key] = got
+    return got
+
+
 def latlon_to_enu(
     lat_deg: float | np.ndarray,
     lon_deg: float | np.ndarray,
@@ -121,7 +148,10 @@ def latlon_to_enu(
     _check_model(model)
     scalar = _is_scalar(lat_deg, lon_deg)
     _check_latlon("point", lat_deg, lon_deg)
-    _check_latlon("origin", origin_lat_deg, origin_lon_deg)
+    if model == "sphere":
+        _check_latlon("origin", origin_lat_deg, origin_lon_deg)
+    else:
+        _, lon0, ((ex, ey, ez), (nx, ny, nz), _), (x0, y0, z0) = _origin(origin_lat_deg, origin_lon_deg)
     lat: Any = float(lat_deg) if scalar else np.asarray(lat_deg, dtype=float)
     lon: Any = float(lon_deg) if scalar else np.asarray(lon_deg, dtype=float)
     xp: Any = _Math if scalar else np
@@ -130,10 +160,7 @@ def latlon_to_enu(
         north = SPHERE_R_M * math.radians(1.0) * (lat - origin_lat_deg)
         east = SPHERE_R_M * dlon_rad * math.cos(math.radians(origin_lat_deg))
         return _out(np.asarray(east)), _out(np.asarray(north))
-    lat0, lon0 = math.radians(origin_lat_deg), math.radians(origin_lon_deg)
     x, y, z = _geodetic_to_ecef(math.radians(1.0) * lat, lon0 + dlon_rad, xp=xp)
-    x0, y0, z0 = _geodetic_to_ecef(lat0, lon0, xp=_Math)
-    (ex, ey, ez), (nx, ny, nz), _ = _enu_basis(lat0, lon0)
     dx, dy, dz = x - x0, y - y0, z - z0
     east = dx * ex + dy * ey + dz * ez
     north = dx * nx + dy * ny + dz * nz
@@ -152,7 +179,10 @@ def enu_to_latlon(
     """Local ``(east_m, north_m)`` around the origin to latitude/longitude (deg); inverse of
     :func:`latlon_to_enu` with the same ``model``. Longitude is wrapped into [-180, 180)."""
     _check_model(model)
-    _check_latlon("origin", origin_lat_deg, origin_lon_deg)
+    if model == "sphere":
+        _check_latlon("origin", origin_lat_deg, origin_lon_deg)
+    else:
+        _, _, ((ex, ey, ez), (nx, ny, nz), (ux, uy, uz)), (x0, y0, z0) = _origin(origin_lat_deg, origin_lon_deg)
     scalar = _is_scalar(east_m, north_m)
     if scalar:
         e: Any = float(east_m)
@@ -169,9 +199,6 @@ def enu_to_latlon(
         lon = origin_lon_deg + math.degrees(1.0) * (e / (SPHERE_R_M * math.cos(math.radians(origin_lat_deg))))
         lon = (lon + 180.0) % 360.0 - 180.0
         return (float(lat), float(lon)) if scalar else (_out(np.asarray(lat)), _out(np.asarray(lon)))
-    lat0, lon0 = math.radians(origin_lat_deg), math.radians(origin_lon_deg)
-    (ex, ey, ez), (nx, ny, nz), (ux, uy, uz) = _enu_basis(lat0, lon0)
-    x0, y0, z0 = _geodetic_to_ecef(lat0, lon0, xp=_Math)
     up_m: Any = 0.0 if scalar else np.zeros_like(e + n)
 
     def point(up: Any) -> tuple[Any, Any, Any]:

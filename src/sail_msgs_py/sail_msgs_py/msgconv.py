@@ -53,8 +53,10 @@ def s_to_ns(t_s: float) -> int:
 
 
 def quantize_s(t_s: float) -> float:
-    """``t_s`` as it reads after a trip through a message stamp (or a ROS clock)."""
-    return ns_to_s(s_to_ns(t_s))
+    """``t_s`` as it reads after a trip through a message stamp (or a ROS clock): ``ns_to_s(s_to_ns(t_s))``,
+    in one call (the in-process engine's clock and event search make tens of thousands a run)."""
+    ns = round(t_s * 1e9)
+    return (ns if ns > 0 else 0) / 1_000_000_000
 
 
 def stamp_to_s(stamp: Any) -> float:

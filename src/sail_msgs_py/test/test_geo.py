@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from sail_msgs_py import geo
 from sail_msgs_py.errors import GeoError
 from sail_msgs_py.geo import SPHERE_R_M, distance_m, enu_to_latlon, latlon_to_enu
 
@@ -107,3 +108,35 @@ def test_scalar_fast_path_equals_the_array_path(origin: tuple[float, float], off
     e_s, n_s = latlon_to_enu(lat_s, lon_s, *origin)
     e_a, n_a = latlon_to_enu(np.array([lat_s]), np.array([lon_s]), *origin)
     assert e_s == pytest.approx(e_a[0], abs=1e-9) and n_s == pytest.approx(n_a[0], abs=1e-9)
+
+
+@given(st.floats(-89.0, 89.0), st.floats(-179.0, 179.0), st.floats(-5e4, 5e4), st.floats(-5e4, 5e4))
+def test_remembered_origin_gives_the_same_bits(lat0: float, lon0: float, e: float, n: float) -> None:
+    """Conversions around a remembered origin (after other origins) equal those around the same origin
+    as 0-d arrays, which are never remembered (computed afresh each call), bit for bit."""
+    geo._origin(lat0, lon0)
+    geo._origin(-lat0 / 2.0 + 1.0, lon0 / 3.0 - 1.0)
+    ref_ll = geo.enu_to_latlon(e, n, np.array(lat0), np.array(lon0))
+    ref_en = geo.latlon_to_enu(*ref_ll, np.array(lat0), np.array(lon0))
+    got_ll = geo.enu_to_latlon(e, n, lat0, lon0)
+    got_en = geo.latlon_to_enu(*got_ll, lat0, lon0)
+    assert [float(x).hex() for x in (*ref_ll, *ref_en)] == [float(x).hex() for x in (*got_ll, *got_en)]
+
+
+def test_origin_memory_keeps_signed_zeros_apart_and_still_checks() -> None:
+    geo._ORIGINS.clear()
+    for lat0, lon0 in ((0.0, 10.0), (-0.0, 10.0), (10.0, 0.0), (10.0, -0.0)):
+        assert geo._origin(lat0, lon0) == geo._origin(lat0, lon0)
+        assert (lat0, lon0) not in geo._ORIGINS
+    # -0.0 and 0.0 keep their own basis: the east axis's zero carries the longitude's sign
+    assert math.copysign(1.0, geo._origin(10.0, 0.0)[2][0][0]) != math.copysign(1.0, geo._origin(10.0, -0.0)[2][0][0])
+    geo.enu_to_latlon(1.0, 2.0, 48.0, -4.5)
+    assert (48.0, -4.5) in geo._ORIGINS
+    with pytest.raises(GeoError, match="origin"):
+        geo.enu_to_latlon(1.0, 2.0, 95.0, -4.5)
+    with pytest.raises(GeoError, match="origin"):
+        geo.latlon_to_enu(48.0, -4.5, math.nan, -4.5)
+    assert geo.latlon_to_enu(48.0, -4.5, np.array(48.0), np.array(-4.5)) == geo.latlon_to_enu(48.0, -4.5, 48.0, -4.5)
+    for k in range(geo._ORIGINS_MAX + 5):
+        geo._origin(1.0 + k, 2.0)
+    assert len(geo._ORIGINS) <= geo._ORIGINS_MAX

@@ -125,3 +125,24 @@ def test_through_wire_is_the_imu_message_read_back(t, yaw, pitch, roll, gyro, ac
 def test_through_wire_is_the_water_speed_message_read_back(t, v, valid) -> None:
     r = WaterSpeedReading(t, v, valid)
     assert mc.through_wire(r) == mc.water_speed_from_msg(mc.water_speed_msg(r))
+
+
+@given(st.one_of(st.floats(min_value=-1e3, max_value=1e7, allow_nan=False),
+                 st.integers(min_value=-1000, max_value=10**7),
+                 st.sampled_from([0.0, -0.0, 5e-10, -5e-10, 1.5e-9, 2.5e-9, 0.05 * 3, 1e-12])))
+def test_quantize_s_is_the_stamp_round_trip(t: float) -> None:
+    """The one-call quantize_s gives the bits of ns_to_s(s_to_ns(t)), for Python and numpy numbers."""
+    import numpy as np
+
+    for x in (t, np.float64(t)):
+        got, want = mc.quantize_s(x), mc.ns_to_s(mc.s_to_ns(x))
+        assert type(got) is float
+        assert got.hex() == want.hex()
+
+
+def test_quantize_s_refuses_what_the_round_trip_refuses() -> None:
+    for bad in (math.nan, math.inf):
+        with pytest.raises((ValueError, OverflowError)):
+            mc.ns_to_s(mc.s_to_ns(bad))
+        with pytest.raises((ValueError, OverflowError)):
+            mc.quantize_s(bad)
