@@ -128,3 +128,17 @@ def test_a_whole_run_never_imports_rclpy(tmp_path: Path) -> None:
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr[-2000:]
     assert (tmp_path / "r" / "track.png").stat().st_size > 10_000 and (tmp_path / "r" / "vmg.png").is_file()
+
+
+def test_the_loops_truth_from_the_output_row_is_published_truth() -> None:
+    """The loop reads boat 0's output row itself: its truth is the one sim_node publishes from outputs()."""
+    from sail_bringup.engine.inprocess import _boat_outputs, _published
+    from sail_bringup.engine.world import build_world
+    from sail_sim.sensors.truth import published_truth
+
+    sim = build_world(load_mission("default")).sim
+    for n in (0, 1, 250):
+        sim.advance(n, 0.1, 0.5)
+        row = _boat_outputs(sim)
+        assert all(type(v) is float for v in row)
+        assert repr(_published(row, sim.t_s)) == repr(published_truth(sim.outputs(), 0, sim.t_s))

@@ -64,3 +64,27 @@ def test_truth_from_bad_outputs() -> None:
         truth_from_sim_outputs(_outputs(2), 5)
     with pytest.raises(SensorError, match=r"is not a SimOutputs"):
         truth_from_sim_outputs(SimpleNamespace(t_s=0.0), 0)
+
+
+def test_published_truth_of_a_simulator_row_equals_published_truth_of_its_outputs() -> None:
+    """A host that reads the output row itself (the in-process engine) gets the same bits as from SimOutputs."""
+    import sail_sim.observables as ob
+    from sail_sim.boat import load_boat
+    from sail_sim.environment import environment_from_config
+    from sail_sim.sensors.truth import published_truth_of
+    from sail_sim.simulator import Simulator
+
+    cfg = {"wind": {"from_deg": 40.0, "speed_mps": 6.0, "gusts": {"speed_sigma_mps": 0.8}},
+           "current": {"to_deg": 45.0, "speed_mps": 0.2}, "waves": {"height_m": 0.3, "period_s": 3.5, "from_deg": 40.0}}
+    sim = Simulator(load_boat("first_class_8"), environment_from_config(cfg, seed=2), n_boats=3)
+    sim.reset(yaw_enu_rad=np.array([0.1, 1.0, 2.5]), u_mps=np.array([1.0, 2.0, 3.0]))
+    sim.advance(37, np.array([0.05, -0.1, 0.2]), np.array([0.3, 0.6, 0.9]))
+    out, rows = sim.outputs(), sim.outputs_array()
+    for i in range(3):
+        v = rows[i].tolist()
+        got = published_truth_of(4.25, v[ob.C_E], v[ob.C_N], v[ob.C_HEEL], v[ob.C_YAW], v[ob.C_UG], v[ob.C_VG],
+                                 v[ob.C_P], v[ob.C_R], v[ob.C_AX:ob.C_AY + 1], v[ob.C_WE:ob.C_WN + 1],
+                                 v[ob.C_CE:ob.C_CN + 1])
+        want = published_truth(out, i, 4.25)
+        assert repr(got) == repr(want)
+        assert got.odom.east_m == float(out.east_m[i]) != published_truth(out, (i + 1) % 3, 4.25).odom.east_m

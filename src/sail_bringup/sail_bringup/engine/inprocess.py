@@ -77,14 +77,15 @@ class _Run:
             self.summary_builder.add_event(ev.stamp_s, row["kind"], getattr(ev, "index", None))
 
     # -- rows -----------------------------------------------------------------------------------------
-    def _row(self, t_s: float, out: Any, truth: Any = None) -> None:
-        """A trajectory row at ``t_s`` from the outputs ``out`` and what sim_node publishes of them
-        (``truth``, a :class:`~sail_sim.sensors.truth.PublishedTruth`; computed here when not given)."""
-        from sail_sim.sensors.truth import published_truth
+    def _row(self, t_s: float, out: list[float], truth: Any = None) -> None:
+        """A trajectory row at ``t_s`` from boat 0's outputs ``out`` (:func:`_boat_outputs`) and what sim_node
+        publishes of them (``truth``, a :class:`~sail_sim.sensors.truth.PublishedTruth`; computed here when
+        not given)."""
+        import sail_sim.observables as ob
 
         pilot = self.w.pilot
         if truth is None:
-            truth = published_truth(out, 0, t_s)  # what sim_node publishes, and the graph's monitor summarises
+            truth = _published(out, t_s)  # what sim_node publishes, and the graph's monitor summarises
         o = truth.odom
         r = self.summary_builder.add_row(o.t_s, o.east_m, o.north_m, o.rpy_rad[2], o.vel_ground_enu_mps,
                                          truth.true_wind_enu_mps)
@@ -96,10 +97,10 @@ class _Run:
         desired = pilot.desired_yaw_enu_rad
         self.traj.write({
             "t_s": t_s, "east_m": r.east_m, "north_m": r.north_m, "yaw_enu_rad": r.yaw_enu_rad,
-            "u_water_mps": float(out.u_water_mps[0]), "v_water_mps": float(out.v_water_mps[0]),
+            "u_water_mps": out[ob.C_U], "v_water_mps": out[ob.C_V],
             "sog_mps": r.sog_mps, "cog_enu_rad": math.atan2(r.vn_mps, r.ve_mps),
-            "yaw_rate_radps": float(out.r_radps[0]), "roll_rad": float(out.heel_rad[0]),
-            "rudder_rad": float(out.rudder_rad[0]), "sheet_rad": float(out.sheet_rad[0]), "tws_mps": r.tws_mps,
+            "yaw_rate_radps": out[ob.C_R], "roll_rad": out[ob.C_HEEL],
+            "rudder_rad": out[ob.C_RUDDER], "sheet_rad": out[ob.C_SHEET], "tws_mps": r.tws_mps,
             "twa_rad": r.twa_rad, "desired_yaw_enu_rad": math.nan if desired is None else desired,
             "mode": pilot.mode, "wp_index": pilot.waypoints.active_index, "dist_to_wp_m": r.dist_to_wp_m,
             "vmg_mps": r.vmg_mps,
@@ -133,7 +134,6 @@ class _Run:
 
         from sail_msgs_py.msgconv import quantize_s, through_wire
         from sail_sim.divergence import DivergenceGuard
-        from sail_sim.sensors.truth import published_truth
 
         w, opts = self.w, self.opts
         sim, suite, pilot, port, latch = w.sim, w.sensors, w.pilot, w.port, w.latch
@@ -150,8 +150,8 @@ class _Run:
             row_due = k % traj_every == 0 or k == n_steps
             out = truth = None
             if suite_next <= t + 1e-9:
-                out = sim.outputs()
-                truth = published_truth(out, 0, t)  # what sim_node publishes: the sensors' truth, and the row's
+                out = _boat_outputs(sim)
+                truth = _published(out, t)  # what sim_node publishes: the sensors' truth, and the row's
                 # the readings as the pilot nodes read them back from the sensor topics
                 port.push(*(None if r is None else through_wire(r) for r in suite.sample(truth.sample())))
                 suite_next = suite.next_event_s()
@@ -163,7 +163,7 @@ class _Run:
                 self._drain()
             done = pilot.done and opts.stop_when_done
             if row_due or done:
-                self._row(t, out if out is not None else sim.outputs(), truth)
+                self._row(t, out if out is not None else _boat_outputs(sim), truth)
             self.t_end_s = t
             if done or k == n_steps:
                 break
@@ -205,6 +205,23 @@ class _Run:
                 if t is not None]
         plot_vmg(vmg, d["t"], d["vmg"], d["sog"], vals, title)
         return {"track": track, "vmg": vmg}
+
+
+def _boat_outputs(sim: Any) -> list[float]:
+    """Boat 0's row of ``sim.outputs_array()`` as floats (columns :data:`sail_sim.observables.OUTPUT_COLUMNS`):
+    the values of ``sim.outputs()`` for boat 0, without its 21 array views."""
+    row: list[float] = sim.outputs_array()[0].tolist()
+    return row
+
+
+def _published(out: list[float], t_s: float) -> Any:
+    """:func:`sail_sim.sensors.truth.published_truth` of boat 0 at ``t_s``, from its row ``out``."""
+    import sail_sim.observables as ob
+    from sail_sim.sensors.truth import published_truth_of
+
+    return published_truth_of(t_s, out[ob.C_E], out[ob.C_N], out[ob.C_HEEL], out[ob.C_YAW], out[ob.C_UG],
+                              out[ob.C_VG], out[ob.C_P], out[ob.C_R], out[ob.C_AX:ob.C_AY + 1],
+                              out[ob.C_WE:ob.C_WN + 1], out[ob.C_CE:ob.C_CN + 1])
 
 
 def _first_step_due(t_due_s: float, k: int, dt_s: float, slack_s: float) -> int:

@@ -24,6 +24,7 @@ No rclpy import.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -146,15 +147,25 @@ def published_truth(out: Any, i: int = 0, t_s: float | None = None) -> Published
     """
     try:
         acc, wind, cur = out.accel_body_mps2[i], out.true_wind_enu_mps[i], out.current_enu_mps[i]
-        odom = odom_state(float(out.t_s if t_s is None else t_s), out.east_m[i], out.north_m[i], out.heel_rad[i],
-                          out.yaw_enu_rad[i], out.u_ground_mps[i], out.v_ground_mps[i], out.p_radps[i],
-                          out.r_radps[i])
-        return PublishedTruth(odom, (float(acc[0]), float(acc[1])), (float(wind[0]), float(wind[1])),
-                              (float(cur[0]), float(cur[1])))
+        return published_truth_of(float(out.t_s if t_s is None else t_s), out.east_m[i], out.north_m[i],
+                                  out.heel_rad[i], out.yaw_enu_rad[i], out.u_ground_mps[i], out.v_ground_mps[i],
+                                  out.p_radps[i], out.r_radps[i], acc, wind, cur)
     except AttributeError as exc:
         raise SensorError(f"published_truth: {type(out).__name__} is not a SimOutputs ({exc})") from None
     except IndexError:
         raise SensorError(f"published_truth: the simulator outputs have no boat {i}") from None
+
+
+def published_truth_of(t_s: float, east_m: float, north_m: float, heel_rad: float, yaw_enu_rad: float,
+                       u_ground_mps: float, v_ground_mps: float, p_radps: float, r_radps: float,
+                       accel_body_mps2: Sequence[float], true_wind_enu_mps: Sequence[float],
+                       current_enu_mps: Sequence[float]) -> PublishedTruth:
+    """:func:`published_truth` of one boat's values (the fields of ``SimOutputs`` of that name, 2-vectors
+    as sequences): what a host that reads the simulator's output row itself calls (the in-process engine)."""
+    odom = odom_state(t_s, east_m, north_m, heel_rad, yaw_enu_rad, u_ground_mps, v_ground_mps, p_radps, r_radps)
+    return PublishedTruth(odom, (float(accel_body_mps2[0]), float(accel_body_mps2[1])),
+                          (float(true_wind_enu_mps[0]), float(true_wind_enu_mps[1])),
+                          (float(current_enu_mps[0]), float(current_enu_mps[1])))
 
 
 def truth_from_sim_outputs(out: Any, i: int = 0, t_s: float | None = None) -> TruthSample:
