@@ -167,27 +167,31 @@ class GaussMarkovGusts:
         self._arr_d = np.zeros(0)
         # stationary start: the first grid value is drawn from the process's own distribution
         first = self._rng.standard_normal(2)
-        self._speed = [self.speed_sigma_mps * first[0]]
-        self._dir = [self.dir_sigma_rad * first[1]]
+        self._speed = [float(self.speed_sigma_mps * first[0])]
+        self._dir = [float(self.dir_sigma_rad * first[1])]
 
     @staticmethod
-    def _ou(x0: float, xi: np.ndarray, h: float, tau: float, sigma: float) -> np.ndarray:
+    def _ou(x0: float, xi: list[float], h: float, tau: float, sigma: float) -> list[float]:
+        """The process from ``x0`` driven by the unit normal draws ``xi``: ``x <- a x + b xi`` (floats: the
+        same double operations as on numpy scalars)."""
         a = math.exp(-h / tau)
         b = sigma * math.sqrt(1.0 - a * a)
-        out = np.empty(xi.size)
+        out: list[float] = []
+        append = out.append
         x = x0
-        for i, e in enumerate(xi):
+        for e in xi:
             x = a * x + b * e
-            out[i] = x
+            append(x)
         return out
 
     def _extend_to(self, k: int) -> None:
         assert self._rng is not None
         while len(self._speed) <= k + 1:
             xi = self._rng.standard_normal((2, CHUNK))
-            self._speed.extend(self._ou(self._speed[-1], xi[0], self.grid_dt_s, self.speed_tau_s,
+            self._speed.extend(self._ou(self._speed[-1], xi[0].tolist(), self.grid_dt_s, self.speed_tau_s,
                                         self.speed_sigma_mps))
-            self._dir.extend(self._ou(self._dir[-1], xi[1], self.grid_dt_s, self.dir_tau_s, self.dir_sigma_rad))
+            self._dir.extend(self._ou(self._dir[-1], xi[1].tolist(), self.grid_dt_s, self.dir_tau_s,
+                                      self.dir_sigma_rad))
         self._arr_s = np.asarray(self._speed)
         self._arr_d = np.asarray(self._dir)
 
@@ -198,8 +202,8 @@ class GaussMarkovGusts:
         if k + 1 >= self._arr_s.size:
             self._extend_to(k)
         f = x - k
-        return (float(self._arr_s[k] * (1.0 - f) + self._arr_s[k + 1] * f),
-                float(self._arr_d[k] * (1.0 - f) + self._arr_d[k + 1] * f))
+        s, d = self._speed, self._dir  # the grid as floats (the arrays hold the same values)
+        return float(s[k] * (1.0 - f) + s[k + 1] * f), float(d[k] * (1.0 - f) + d[k + 1] * f)
 
     def grid_until(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
         """The speed (m/s) and direction (rad) grids, drawn far enough for :meth:`at` up to ``t_s``.

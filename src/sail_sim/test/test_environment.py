@@ -158,3 +158,36 @@ def test_station_csv_speeds_are_held_to_the_plausible_range(tmp_path: Path) -> N
     p.write_text("t_s,station,east_m,north_m,speed_mps,from_deg\n0,A,0,0,61,3\n")
     with pytest.raises(EnvironmentConfigError, match=r"gale\.csv: line 2\.speed_mps: 61\.0: a number in \[0, 60\] m/s"):
         environment_from_config({"wind": {"stations_csv": str(p)}})
+
+
+def test_gust_grid_and_lookup_are_the_numpy_scalar_arithmetic() -> None:
+    """The gust process drawn in Python floats and looked up in its lists gives the bits of the same
+    operations on numpy scalars (what the grid's arrays hold and the compiled loops interpolate)."""
+    from sail_sim.wind import CHUNK
+
+    g = GaussMarkovGusts(0.6, 30.0, math.radians(6.0), 120.0, seed=5)
+    ts = [0.0, 0.05, 12.345, 409.55, 409.6, 409.65, 1234.5678, 2 * CHUNK * 0.1 + 0.03]
+    got = [g.at(t) for t in ts]
+    speed, direction = g.grid_until(max(ts))
+    assert speed.size == direction.size > 2 * CHUNK
+    # the reference: the process on numpy scalars, from the same seed and draws
+    rng = np.random.default_rng([5, 0x6A57])
+    first = rng.standard_normal(2)
+    ref = [[0.6 * first[0]], [math.radians(6.0) * first[1]]]
+    while len(ref[0]) < speed.size:
+        xi = rng.standard_normal((2, CHUNK))
+        for j, (tau, sigma) in enumerate(((30.0, 0.6), (120.0, math.radians(6.0)))):
+            a = math.exp(-0.1 / tau)
+            b = sigma * math.sqrt(1.0 - a * a)
+            x = ref[j][-1]
+            for e in xi[j]:
+                x = a * x + b * e
+                ref[j].append(x)
+    np.testing.assert_array_equal(speed, np.array(ref[0]))
+    np.testing.assert_array_equal(direction, np.array(ref[1]))
+    for t, (gs, gd) in zip(ts, got, strict=True):
+        x = t / 0.1
+        k = int(x)
+        f = x - k
+        want = (speed[k] * (1.0 - f) + speed[k + 1] * f, direction[k] * (1.0 - f) + direction[k + 1] * f)
+        assert type(gs) is float and (gs.hex(), gd.hex()) == (float(want[0]).hex(), float(want[1]).hex())
