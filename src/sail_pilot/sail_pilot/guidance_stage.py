@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import replace
 
 from sail_msgs_py.frames import wrap_pi
 from sail_msgs_py.readings import GpsReading, ImuReading, WindReading
@@ -162,20 +161,21 @@ class GuidanceStage:
             if hold is None and irons is None:
                 self._set_mode(now_s, self.strategy_mode, "maneuver done")
         self._release(now_s, hold is None and irons is None)
-        return GuidanceOutput(steer if yaw is not None else None,
-                              replace(self._sail_request(hold, irons, desired), stamp_s=now_s))
+        return GuidanceOutput(steer if yaw is not None else None, self._sail_request(now_s, hold, irons, desired))
 
-    def _sail_request(self, hold: HoldCommand | None, irons: IronsCommand | None,
+    def _sail_request(self, now_s: float, hold: HoldCommand | None, irons: IronsCommand | None,
                       desired: float | None) -> SailRequest:
+        """What the sail stage gets from this rudder run at host time ``now_s`` (its ``stamp_s``)."""
         if self.done:
-            return SailRequest(override_sheet_rad=self.config.sail.done_sheet_rad, override_source=SheetSource.DONE)
+            return SailRequest(override_sheet_rad=self.config.sail.done_sheet_rad, override_source=SheetSource.DONE,
+                               stamp_s=now_s)
         if hold is not None and hold.sheet_rad is not None:
-            return SailRequest(override_sheet_rad=hold.sheet_rad, override_source=SheetSource.HOLDING)
+            return SailRequest(override_sheet_rad=hold.sheet_rad, override_source=SheetSource.HOLDING, stamp_s=now_s)
         if irons is not None and irons.sheet_rad is not None:
-            return SailRequest(override_sheet_rad=irons.sheet_rad, override_source=SheetSource.IRONS)
+            return SailRequest(override_sheet_rad=irons.sheet_rad, override_source=SheetSource.IRONS, stamp_s=now_s)
         w, yaw = self.wind_estimate, self.yaw_enu_rad
         if w is None or yaw is None:
-            return SailRequest()
+            return SailRequest(stamp_s=now_s)
         # no bear-away easing through a tack (the sail's drive carries the boat round and fills it on the
         # new tack), nor while recovering from irons (the recovery eases the sheet itself), nor once the
         # boat has lost its way (eased right out it would stop dead: it needs the drive to steer again)
@@ -183,7 +183,7 @@ class GuidanceStage:
         way_on = frac is None or self.guard.sog_mps >= frac * self.guard.speed_ref_mps
         return SailRequest(w.speed_mps, w.twa_rad(yaw), w.awa_rad,
                            w.twa_rad(desired) if desired is not None else None,
-                           assist=self.maneuvering != Maneuver.TACK and irons is None and way_on)
+                           assist=self.maneuvering != Maneuver.TACK and irons is None and way_on, stamp_s=now_s)
 
     def _release(self, now_s: float, steady: bool) -> None:
         """Feed the maneuver guard the speed; steer a held-back decision once it may be."""

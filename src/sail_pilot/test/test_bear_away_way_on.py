@@ -26,7 +26,7 @@ def _pinched(toy, cfg: PilotConfig) -> GuidanceStage:  # type: ignore[no-untyped
 def _assist(g: GuidanceStage, sog_mps: float, cruising_mps: float) -> bool:
     g.guard.sog_mps, g.guard.speed_ref_mps = sog_mps, cruising_mps
     desired = g.wind_estimate.from_enu_rad - math.radians(45.0)  # type: ignore[union-attr]  # bear away 20 deg
-    return g._sail_request(None, None, desired).assist
+    return g._sail_request(0.0, None, None, desired).assist
 
 
 def test_the_assist_waits_for_way_on(toy) -> None:  # type: ignore[no-untyped-def]
