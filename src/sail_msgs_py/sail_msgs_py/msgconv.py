@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from sail_msgs_py.frames import body_to_world_enu, quaternion_from_rpy, rpy_from_quaternion
@@ -251,12 +251,17 @@ class OdomState:
     u_ground_mps: float
     v_ground_mps: float
     angular_radps: tuple[float, float, float]
+    _rpy: tuple[float, float, float] | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def rpy_rad(self) -> tuple[float, float, float]:
-        """(roll, pitch, yaw ENU), rad, from the quaternion."""
-        r, p, y = rpy_from_quaternion(*self.quaternion)
-        return float(r), float(p), float(y)
+        """(roll, pitch, yaw ENU), rad, from the quaternion (computed once: readers ask for it several times)."""
+        rpy = self._rpy
+        if rpy is None:
+            r, p, y = rpy_from_quaternion(*self.quaternion)
+            rpy = (float(r), float(p), float(y))
+            object.__setattr__(self, "_rpy", rpy)
+        return rpy
 
     @property
     def vel_ground_enu_mps(self) -> tuple[float, float]:

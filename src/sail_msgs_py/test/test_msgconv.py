@@ -146,3 +146,15 @@ def test_quantize_s_refuses_what_the_round_trip_refuses() -> None:
             mc.ns_to_s(mc.s_to_ns(bad))
         with pytest.raises((ValueError, OverflowError)):
             mc.quantize_s(bad)
+
+
+def test_odom_state_rpy_is_computed_once_and_is_no_field() -> None:
+    from sail_msgs_py.frames import rpy_from_quaternion
+
+    a = mc.odom_state(3.0, 1.0, 2.0, 0.2, 2.9, 1.5, -0.1, 0.01, 0.02)
+    b = mc.odom_state(3.0, 1.0, 2.0, 0.2, 2.9, 1.5, -0.1, 0.01, 0.02)
+    first = a.rpy_rad
+    assert first == tuple(float(x) for x in rpy_from_quaternion(*a.quaternion)) and a.rpy_rad is first
+    assert a == b and hash(a) == hash(b) and repr(a) == repr(b)  # the remembered angles are no field
+    assert "_rpy" not in repr(a)
+    assert a.vel_ground_enu_mps == b.vel_ground_enu_mps
