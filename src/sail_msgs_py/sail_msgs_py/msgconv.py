@@ -33,6 +33,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.frames import body_to_world_enu, quaternion_from_rpy, rpy_from_quaternion
 from sail_msgs_py.readings import GpsReading, ImuReading, WaterSpeedReading, WindReading
 from sail_msgs_py.topics import FRAME_BASE_LINK, FRAME_MAP
@@ -238,6 +239,7 @@ def float_array_from_msg(m: Any, labels: Sequence[str], topic: str) -> list[floa
     return [float(v) for v in m.data]
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class OdomState:
     """What ``/sim/odom`` carries: the stamp (s), the position in ``map`` (ENU, m), the orientation

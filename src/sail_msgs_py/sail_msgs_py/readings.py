@@ -23,9 +23,11 @@ import threading
 from dataclasses import dataclass
 from typing import Generic, TypeVar
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.frames import wrap_pi
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class GpsReading:
     """A GPS fix: WGS-84 position and velocity over ground."""
@@ -47,6 +49,7 @@ class GpsReading:
         return self.sog_mps * math.cos(self.cog_enu_rad), self.sog_mps * math.sin(self.cog_enu_rad)
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class WindReading:
     """Apparent wind as a masthead vane measures it (see the module docstring for the angle)."""
@@ -66,6 +69,7 @@ class WindReading:
         return cls(stamp_s, wrap_pi(math.atan2(-vy_mps, -vx_mps)), math.hypot(vx_mps, vy_mps))
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class ImuReading:
     """Attitude (a compass such as the HMC6343, or an IMU) and, when known, rates and accelerations.
@@ -83,6 +87,7 @@ class ImuReading:
     yaw_sigma_rad: float = math.radians(2.0)
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class WaterSpeedReading:
     """Speed through the water from a paddle wheel or log (forward, body x), m/s."""

@@ -43,6 +43,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.readings import GpsReading, ImuReading, WindReading
 from sail_pilot.config import PilotConfig
 from sail_pilot.events import PilotEvent
@@ -87,6 +88,7 @@ class ActuatorPort(Protocol):
         """Reef: fraction of full hoist in [0, 1], 1 = full sail (sail_msgs_py.topics.CMD_REEF)."""
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class PilotStatus:
     """A snapshot of the pilot (the log task's record; ENU metres, radians, m/s)."""

@@ -26,11 +26,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_pilot.config import SailControllerConfig
 from sail_pilot.modes import SheetSource
 from sail_pilot.polar import Polar
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class SheetCommand:
     """A sheet limit (rad) and where it came from."""

@@ -23,6 +23,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_pilot.errors import SchedulerError
 from sail_pilot.events import WatchdogOverrun
 
@@ -48,6 +49,7 @@ class Task:
         return self.phase_s + self.k * self.period_s
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class TaskRun:
     """What :meth:`TaskScheduler.run_due` ran: the task, its timestamp, and when it actually ran."""

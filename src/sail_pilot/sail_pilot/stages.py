@@ -27,6 +27,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.readings import GpsReading, ImuReading
 from sail_pilot.config import HeadingControllerConfig, SailControllerConfig
 from sail_pilot.heading_controller import HeadingController
@@ -47,6 +48,7 @@ def _nan(v: float | None) -> float:
     return math.nan if v is None else float(v)
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class SailRequest:
     """What guidance asks of the sail stage at one rudder run (all angles rad, speeds m/s).
@@ -84,6 +86,7 @@ class SailRequest:
                    None if src is None else _SOURCES[int(src)], _opt(v[7]))
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class GuidanceOutput:
     """What the guidance stage publishes at one rudder run."""

@@ -23,11 +23,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.frames import body_to_world_enu, enu_to_wind_from_deg, wrap_pi
 from sail_msgs_py.readings import WindReading
 from sail_pilot.config import WindEstimatorConfig
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class WindEstimate:
     """The wind the guidance uses: an ENU velocity (where the air goes), m/s, plus its source."""

@@ -20,6 +20,7 @@ from typing import Any
 
 from sail_bringup.engine.metrics import RunMetrics, cross_track_m, vmg_towards
 from sail_bringup.mission import Mission, Outcome
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.frames import wrap_pi
 from sail_pilot.modes import Maneuver
 
@@ -27,6 +28,7 @@ ENGINE_KEYS = ("engine", "engine_details")
 """The keys whose values depend on the engine; every other key is shared."""
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class Row:
     """One trajectory sample as the summary sees it (map frame ENU, SI)."""

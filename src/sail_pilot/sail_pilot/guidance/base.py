@@ -25,6 +25,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.frames import wrap_pi
 from sail_pilot.errors import UnknownStrategyError
 from sail_pilot.modes import Maneuver, Mode
@@ -36,6 +37,7 @@ MODES: tuple[str, ...] = tuple(m for m in Mode if m is not Mode.MCU)
 """Every mode string a strategy or the pilot may report."""
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class Situation:
     """What guidance knows now (ENU metres, radians, m/s, host seconds)."""
@@ -99,6 +101,7 @@ class Situation:
         return self.sog_mps * math.cos(self.cog_enu_rad), self.sog_mps * math.sin(self.cog_enu_rad)
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class Decision:
     """A guidance output: desired heading (ENU yaw, rad), mode, and a maneuver when one starts."""

@@ -28,11 +28,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.frames import body_to_world_enu, world_enu_to_body
 from sail_msgs_py.msgconv import OdomState, odom_state
 from sail_sim.sensors.errors import SensorError
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class TruthSample:
     """The true state of one boat at ``t_s`` (see the module docstring for frames and units)."""
@@ -125,6 +127,7 @@ def truth_from_odometry(odom: OdomState, accel_flu_mps2: tuple[float, float],
     )
 
 
+@fast_frozen_init
 @dataclass(frozen=True, slots=True)
 class PublishedTruth:
     """What ``sim_node`` publishes of boat i at one instant (and what the in-process engine hands on)."""
