@@ -37,6 +37,7 @@ from typing import Any
 
 import yaml
 
+import sail_sim.observables as ob
 from sail_bringup.engine.outputs import EventWriter, RecordWriter, TrajectoryWriter, write_summary
 from sail_bringup.engine.plots import Decimator, plot_track, plot_vmg
 from sail_bringup.engine.registry import RunOptions, RunResult
@@ -45,7 +46,9 @@ from sail_bringup.engine.world import World, build_world
 from sail_bringup.errors import UsageError
 from sail_bringup.mission import Mission
 from sail_bringup.progress import sim_seconds_bar
+from sail_msgs_py.msgconv import quantize_s, through_wire
 from sail_sim.fields.errors import OutOfDomainError
+from sail_sim.sensors.truth import published_truth_of
 
 PROGRESS_EVERY_STEPS = 2000
 
@@ -81,8 +84,6 @@ class _Run:
         """A trajectory row at ``t_s`` from boat 0's outputs ``out`` (:func:`_boat_outputs`) and what sim_node
         publishes of them (``truth``, a :class:`~sail_sim.sensors.truth.PublishedTruth`; computed here when
         not given)."""
-        import sail_sim.observables as ob
-
         pilot = self.w.pilot
         if truth is None:
             truth = _published(out, t_s)  # what sim_node publishes, and the graph's monitor summarises
@@ -118,8 +119,6 @@ class _Run:
         except OutOfDomainError as exc:  # a boat left a field file's area: never hold the edge value
             # the run ends at the first instant whose state cannot be sampled (sim_node stops there too)
             self.stop_reason = str(exc)
-            from sail_msgs_py.msgconv import quantize_s
-
             self.t_end_s = quantize_s(self.w.sim.t_s)
         finally:
             if bar is not None:
@@ -132,7 +131,6 @@ class _Run:
     def _loop(self, n_steps: int, bar: Any) -> None:
         import numpy as np
 
-        from sail_msgs_py.msgconv import quantize_s, through_wire
         from sail_sim.divergence import DivergenceGuard
 
         w, opts = self.w, self.opts
@@ -216,9 +214,6 @@ def _boat_outputs(sim: Any) -> list[float]:
 
 def _published(out: list[float], t_s: float) -> Any:
     """:func:`sail_sim.sensors.truth.published_truth` of boat 0 at ``t_s``, from its row ``out``."""
-    import sail_sim.observables as ob
-    from sail_sim.sensors.truth import published_truth_of
-
     return published_truth_of(t_s, out[ob.C_E], out[ob.C_N], out[ob.C_HEEL], out[ob.C_YAW], out[ob.C_UG],
                               out[ob.C_VG], out[ob.C_P], out[ob.C_R], out[ob.C_AX:ob.C_AY + 1],
                               out[ob.C_WE:ob.C_WN + 1], out[ob.C_CE:ob.C_CN + 1])
@@ -230,8 +225,6 @@ def _first_step_due(t_due_s: float, k: int, dt_s: float, slack_s: float) -> int:
     The same test the loop makes at each step (monotone in ``j``), started at the nearest step and
     walked down or up: an event on the step grid costs two tests.
     """
-    from sail_msgs_py.msgconv import quantize_s
-
     if not math.isfinite(t_due_s):
         return sys.maxsize
     j = max(k + 1, round(t_due_s / dt_s))
