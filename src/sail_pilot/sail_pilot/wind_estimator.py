@@ -21,7 +21,7 @@ compares the true wind against.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from sail_msgs_py.fastinit import fast_frozen_init
 from sail_msgs_py.frames import body_to_world_enu, enu_to_wind_from_deg, wrap_pi
@@ -41,6 +41,7 @@ class WindEstimate:
     awa_rad: float
     """The last raw apparent wind angle from the vane (FLU, from, CCW), rad."""
     aws_mps: float
+    _from_enu_rad: float | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def speed_mps(self) -> float:
@@ -48,8 +49,13 @@ class WindEstimate:
 
     @property
     def from_enu_rad(self) -> float:
-        """The direction the wind comes FROM, as an ENU yaw (CCW from east), rad."""
-        return wrap_pi(math.atan2(-self.vn_mps, -self.ve_mps))
+        """The direction the wind comes FROM, as an ENU yaw (CCW from east), rad (computed once: guidance
+        asks for it several times an estimate)."""
+        d = self._from_enu_rad
+        if d is None:
+            d = wrap_pi(math.atan2(-self.vn_mps, -self.ve_mps))
+            object.__setattr__(self, "_from_enu_rad", d)
+        return d
 
     @property
     def from_deg(self) -> float:

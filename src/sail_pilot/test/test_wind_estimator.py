@@ -67,3 +67,18 @@ def test_filter_time_constant_and_stale_gps() -> None:
     # the GPS velocity is 25 s old: it is not added back, the estimate is the apparent wind
     w = est2.update(_vane(30.0, (0.0, -5.0), (2.0, 0.0), yaw), yaw, (2.0, 0.0), 5.0)
     assert (w.ve_mps, w.vn_mps) == pytest.approx((-2.0, -5.0))
+
+
+def test_estimate_remembers_its_direction_and_it_is_no_field() -> None:
+    from dataclasses import replace
+
+    from sail_msgs_py.frames import wrap_pi
+    from sail_pilot.wind_estimator import WindEstimate
+
+    a = WindEstimate(1.0, -3.0, 4.0, "vane", 0.5, 5.0)
+    want = wrap_pi(math.atan2(-4.0, 3.0))
+    assert a.from_enu_rad == want and a.from_enu_rad == want  # computed, then remembered
+    b = WindEstimate(1.0, -3.0, 4.0, "vane", 0.5, 5.0)
+    assert a == b and repr(a) == repr(b) and "_from" not in repr(a)
+    c = replace(a, ve_mps=3.0)  # a copy with another velocity computes its own direction
+    assert c.from_enu_rad == wrap_pi(math.atan2(-4.0, -3.0)) != a.from_enu_rad
