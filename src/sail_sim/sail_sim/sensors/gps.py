@@ -67,7 +67,7 @@ class GpsConfig(Validated):
 
     def in_dropout(self, t_s: float) -> bool:
         """True when a fix measured at ``t_s`` is lost."""
-        return any(a <= t_s < b for a, b in self.dropouts)
+        return bool(self.dropouts) and any(a <= t_s < b for a, b in self.dropouts)
 
 
 class GpsEmulator:
@@ -99,13 +99,13 @@ class GpsEmulator:
         if sigma == 0.0:
             return 0.0, 0.0
         tau = self.config.position_tau_s
-        w = self._rng.standard_normal(2)
+        w0, w1 = self._rng.standard_normal(2).tolist()
         if self._err_m is None or tau == 0.0:
-            err = (sigma * float(w[0]), sigma * float(w[1]))
+            err = (sigma * w0, sigma * w1)
         else:
             a = math.exp(-max(t_s - self._err_t_s, 0.0) / tau)
             b = sigma * math.sqrt(max(1.0 - a * a, 0.0))
-            err = (a * self._err_m[0] + b * float(w[0]), a * self._err_m[1] + b * float(w[1]))
+            err = (a * self._err_m[0] + b * w0, a * self._err_m[1] + b * w1)
         self._err_m, self._err_t_s = err, t_s
         return err
 
@@ -126,8 +126,8 @@ class GpsEmulator:
         )
         ve, vn = truth.vel_ground_enu_mps
         if cfg.velocity_sigma_mps > 0.0:
-            nv = self._rng.standard_normal(2) * cfg.velocity_sigma_mps
-            ve, vn = ve + float(nv[0]), vn + float(nv[1])
+            n0, n1 = self._rng.standard_normal(2).tolist()  # the same draws as floats; sigma * n as numpy does
+            ve, vn = ve + n0 * cfg.velocity_sigma_mps, vn + n1 * cfg.velocity_sigma_mps
         sog = math.hypot(ve, vn)
         cog = math.atan2(vn, ve) if sog > 0.0 else truth.yaw_enu_rad
         cog = (cog + math.pi) % (2.0 * math.pi) - math.pi
