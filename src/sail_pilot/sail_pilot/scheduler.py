@@ -60,6 +60,10 @@ class TaskRun:
     duration_s: float | None
 
 
+def _next_due_s(t: Task) -> float:
+    return t.phase_s + t.k * t.period_s
+
+
 class TaskScheduler:
     """Runs named periodic tasks when the host's clock passes their timestamps."""
 
@@ -129,17 +133,19 @@ class TaskScheduler:
         Overruns found on the way are appended to :attr:`overruns` (see the module docstring).
         """
         due = [t for t in self._tasks.values() if t.phase_s + t.k * t.period_s <= now_s]  # insertion order
-        due.sort(key=lambda t: t.next_due_s)  # stable: same instant keeps insertion order
+        if len(due) > 1:
+            due.sort(key=_next_due_s)  # stable: same instant keeps insertion order
         ran: list[TaskRun] = []
         for t in due:
-            due_s = t.next_due_s
+            due_s = t.phase_s + t.k * t.period_s  # Task.next_due_s
             late_s = now_s - due_s
             duration = t.fn(now_s)
             t.runs += 1
             t.k += 1
             missed = 0
-            if t.next_due_s <= now_s:
-                missed = math.floor((now_s - t.next_due_s) / t.period_s) + 1
+            next_s = t.phase_s + t.k * t.period_s
+            if next_s <= now_s:
+                missed = math.floor((now_s - next_s) / t.period_s) + 1
                 t.k += missed
             if missed or late_s > t.period_s:
                 self._overrun(WatchdogOverrun(now_s, t.name, "late", late_s, duration or 0.0, t.budget_s, missed))
