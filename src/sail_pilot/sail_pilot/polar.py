@@ -159,9 +159,15 @@ class Polar:
         if self.reef is not None and np.any(np.isfinite(self.reef) & ((self.reef < 0.0) | (self.reef > 1.0))):
             raise PolarError(f"{source}: vpp.reef must hold fractions of full hoist in [0, 1]")
         self._vmg_tables: dict[str, tuple[list[float], list[float]]] = {}
-        self.tws_mps.flags.writeable = self.twa_rad.flags.writeable = False
+        self.tws_mps.flags.writeable = self.twa_rad.flags.writeable = self.speed_mps.flags.writeable = False
+        if self.reef is not None:
+            self.reef.flags.writeable = False
+        # the lookups read lists of these read-only grids: float arithmetic, the bits of numpy's scalars
         self._tws_list: list[float] = self.tws_mps.tolist()
         self._twa_list: list[float] = self.twa_rad.tolist()
+        self._speed_rows: list[list[float]] = self.speed_mps.tolist()
+        self._sheet_rows: list[list[float]] | None = None if self.sheet is None else self.sheet.tolist()
+        self._reef_rows: list[list[float]] | None = None if self.reef is None else self.reef.tolist()
 
     # -- reading ----------------------------------------------------------------------------------
     @classmethod
@@ -283,13 +289,14 @@ class Polar:
         lo = hi - 1
         return lo, hi, (x - grid[lo]) / (grid[hi] - grid[lo])
 
-    def _interp(self, arr: np.ndarray, tws_mps: float, twa_rad: float) -> float:
+    def _interp(self, rows: list[list[float]], tws_mps: float, twa_rad: float) -> float:
+        """Bilinear in (TWS, |TWA|) over the grid ``rows`` (``[i_tws][j_twa]``), skipping non-finite cells."""
         i0, i1, fi = self._bracket(self._tws_list, float(tws_mps))
         j0, j1, fj = self._bracket(self._twa_list, abs(math.remainder(float(twa_rad), 2.0 * math.pi)))
         num = den = 0.0
         for i, wi in ((i0, 1.0 - fi), (i1, fi)):
             for j, wj in ((j0, 1.0 - fj), (j1, fj)):
-                v, w = arr[i, j], wi * wj
+                v, w = rows[i][j], wi * wj
                 if w > 0.0 and math.isfinite(v):
                     num += w * v
                     den += w
@@ -297,7 +304,7 @@ class Polar:
 
     def boat_speed_mps(self, tws_mps: float, twa_rad: float) -> float:
         """Boat speed (m/s) at true wind speed ``tws_mps`` and true wind angle ``twa_rad`` (NaN: none)."""
-        return self._interp(self.speed_mps, tws_mps, twa_rad)
+        return self._interp(self._speed_rows, tws_mps, twa_rad)
 
     @property
     def has_sheet(self) -> bool:
@@ -306,11 +313,11 @@ class Polar:
 
     def sheet_rad(self, tws_mps: float, twa_rad: float) -> float:
         """Best sheet limit (rad) at (TWS, TWA); NaN when the file has no trim there."""
-        return math.nan if self.sheet is None else self._interp(self.sheet, tws_mps, twa_rad)
+        return math.nan if self._sheet_rows is None else self._interp(self._sheet_rows, tws_mps, twa_rad)
 
     def reef_fraction(self, tws_mps: float, twa_rad: float) -> float:
         """The polar's reef factor at (TWS, TWA), bilinear (1 = full hoist; NaN when the file has none)."""
-        return math.nan if self.reef is None else self._interp(self.reef, tws_mps, twa_rad)
+        return math.nan if self._reef_rows is None else self._interp(self._reef_rows, tws_mps, twa_rad)
 
     def _vmg_from_grid(self) -> list[VmgRow]:
         rows = []

@@ -171,3 +171,32 @@ def test_bilinear_lookup_matches_a_numpy_searchsorted_bracket(tws: float, twa_ra
     a = abs(math.remainder(twa_rad, 2.0 * math.pi))
     assert p._bracket(p._tws_list, tws) == bracket(p.tws_mps, tws)
     assert p._bracket(p._twa_list, a) == bracket(p.twa_rad, a)
+
+
+@given(st.floats(0.0, 30.0) | st.sampled_from([2.0, 6.0, 12.0]), st.floats(-7.0, 7.0), st.data())
+def test_lookups_on_lists_give_the_bits_of_numpy_scalars(tws: float, twa_rad: float, data: st.DataObject) -> None:
+    """Speed, sheet and reef lookups read lists of the grids: the bits of the same bilinear weights on the
+    arrays' numpy scalars (the code before), empty cells skipped alike."""
+    twa = np.radians([30.0, 45.0, 60.0, 90.0, 120.0, 150.0, 180.0])
+    cell = st.floats(0.0, 1.0) | st.just(math.nan)
+    grids = [np.array(data.draw(st.lists(st.lists(cell, min_size=7, max_size=7), min_size=5, max_size=5)))
+             for _ in range(3)]
+    grids[0][0, 0] = 1.0  # a polar needs one converged cell
+    p = Polar([2.0, 4.0, 6.0, 8.0, 12.0], twa, grids[0], sheet_rad=grids[1], reef=grids[2])
+
+    def old(arr: np.ndarray) -> float:
+        i0, i1, fi = p._bracket(p._tws_list, tws)
+        j0, j1, fj = p._bracket(p._twa_list, abs(math.remainder(twa_rad, 2.0 * math.pi)))
+        num = den = 0.0
+        for i, wi in ((i0, 1.0 - fi), (i1, fi)):
+            for j, wj in ((j0, 1.0 - fj), (j1, fj)):
+                v, w = arr[i, j], wi * wj
+                if w > 0.0 and math.isfinite(v):
+                    num += w * v
+                    den += w
+        return float(num / den) if den > 1e-12 else math.nan
+
+    got = (p.boat_speed_mps(tws, twa_rad), p.sheet_rad(tws, twa_rad), p.reef_fraction(tws, twa_rad))
+    assert [_bits(g) for g in got] == [_bits(old(a)) for a in grids]
+    assert all(type(g) is float for g in got)
+    assert not (p.speed_mps.flags.writeable or p.reef.flags.writeable)  # the lists cannot go stale
