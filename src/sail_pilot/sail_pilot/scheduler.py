@@ -125,7 +125,7 @@ class TaskScheduler:
 
     def next_due_s(self) -> float:
         """The earliest timestamp among the tasks (inf when there are none)."""
-        return min((t.phase_s + t.k * t.period_s for t in self._tasks.values()), default=math.inf)
+        return min([t.phase_s + t.k * t.period_s for t in self._tasks.values()], default=math.inf)
 
     def run_due(self, now_s: float) -> list[TaskRun]:
         """Run every task whose timestamp is <= ``now_s`` (earliest first), once each; return what ran.
