@@ -2,11 +2,11 @@
 
 Discrete-event loop on the physics grid ``t_k = k * dt`` (the simulator's step): at each ``t_k``
 
-1. the sensor emulators that are due sample the ground truth (``Simulator.outputs()`` is only
-   computed when a sensor or a trajectory row needs it), through the values ``sim_node`` publishes
-   (:func:`sail_sim.sensors.truth.published_truth`, which a trajectory row due at the same step reuses),
-   and their readings reach the pilot as the pilot nodes read them from the sensor topics
-   (:func:`sail_msgs_py.msgconv.through_wire`);
+1. the sensor emulators that are due sample the ground truth (boat 0's row of
+   ``Simulator.outputs_array()`` is only computed when a sensor or a trajectory row needs it), through
+   the values ``sim_node`` publishes (:func:`sail_sim.sensors.truth.published_truth_of`, the builder of
+   ``published_truth``, which a trajectory row due at the same step reuses), and their readings reach
+   the pilot as the pilot nodes read them from the sensor topics (:func:`sail_msgs_py.msgconv.through_wire`);
 2. the pilot runs the tasks whose timestamps have passed (:meth:`sail_pilot.pilot.Pilot.run_due`),
    reading the newest unread readings and writing rudder and sheet commands;
 3. every ``trajectory_period_s`` a row goes to ``trajectory.csv`` and the run metrics are updated;

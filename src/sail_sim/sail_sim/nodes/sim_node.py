@@ -336,7 +336,7 @@ class SimNode(Node):
 
     def _publish_truth(self, t_s: float | None = None) -> None:
         """The ground truth now, stamped ``t_s`` (default: the simulator's clock) with
-        :func:`sail_sim.sensors.truth.published_truth`, the in-process engine's builder too; the vectors go
+        :func:`sail_sim.sensors.truth.published_truth` (whose builder the in-process engine calls); the vectors go
         first and the odometry last, so that a node handling ``/sim/odom`` at t already has the wind,
         current and acceleration of t. They go out as CDR bytes written by :mod:`sail_msgs_py.wire`
         (building rclpy messages cost most of this node's time at 50x real time)."""

@@ -111,8 +111,8 @@ def truth_from_odometry(odom: OdomState, accel_flu_mps2: tuple[float, float],
     """The truth the sensor emulators get, from what the simulator publishes: ``/sim/odom``
     (:class:`~sail_msgs_py.msgconv.OdomState`), ``/sim/accel`` (level FLU, m/s^2), ``/sim/true_wind`` and
     ``/sim/current`` (ENU, m/s). The one builder of both engines: the sensor nodes call it on the
-    messages, the in-process engine on the same values (:func:`published_truth` then
-    :meth:`PublishedTruth.sample`, which is :func:`truth_from_sim_outputs`)."""
+    messages, the in-process engine on the same values (:func:`published_truth_of` of its output row, then
+    :meth:`PublishedTruth.sample`: what :func:`truth_from_sim_outputs` does)."""
     roll, pitch, yaw = odom.rpy_rad
     cu, cv = world_enu_to_body(current_enu_mps[0], current_enu_mps[1], yaw)
     return TruthSample(
