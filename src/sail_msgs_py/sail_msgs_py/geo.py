@@ -115,17 +115,18 @@ def _origin(origin_lat_deg: float, origin_lon_deg: float) -> _Origin:
     """(lat0, lon0 in rad, the ENU basis, the origin in ECEF) of a checked WGS-84 origin, remembered per
     origin: a mission converts every fix around the same one. Zeros are not remembered (0.0 and -0.0 are
     equal keys whose results differ in the sign of a zero), nor unhashable numbers (0-d arrays)."""
-    key: tuple[float, float] | None = (origin_lat_deg, origin_lon_deg)
+    key = (origin_lat_deg, origin_lon_deg)
     try:
-        got = _ORIGINS.get(key)  # type: ignore[arg-type]
+        got = _ORIGINS.get(key)
+        hashable = True
     except TypeError:
-        key, got = None, None
+        got, hashable = None, False
     if got is not None:
         return got
     _check_latlon("origin", origin_lat_deg, origin_lon_deg)
     lat0, lon0 = math.radians(origin_lat_deg), math.radians(origin_lon_deg)
     got = (lat0, lon0, _enu_basis(lat0, lon0), _geodetic_to_ecef(lat0, lon0, xp=_Math))
-    if key is not None and origin_lat_deg != 0.0 and origin_lon_deg != 0.0:
+    if hashable and origin_lat_deg != 0.0 and origin_lon_deg != 0.0:
         if len(_ORIGINS) >= _ORIGINS_MAX:
             _ORIGINS.clear()
         _ORIGINS[key] = got
