@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from operator import attrgetter
 
 from sail_msgs_py.fastinit import fast_frozen_init
 from sail_pilot.errors import SchedulerError
@@ -60,8 +61,7 @@ class TaskRun:
     duration_s: float | None
 
 
-def _next_due_s(t: Task) -> float:
-    return t.phase_s + t.k * t.period_s
+_NEXT_DUE = attrgetter("next_due_s")
 
 
 class TaskScheduler:
@@ -134,7 +134,7 @@ class TaskScheduler:
         """
         due = [t for t in self._tasks.values() if t.phase_s + t.k * t.period_s <= now_s]  # insertion order
         if len(due) > 1:
-            due.sort(key=_next_due_s)  # stable: same instant keeps insertion order
+            due.sort(key=_NEXT_DUE)  # stable: same instant keeps insertion order
         ran: list[TaskRun] = []
         for t in due:
             due_s = t.phase_s + t.k * t.period_s  # Task.next_due_s
