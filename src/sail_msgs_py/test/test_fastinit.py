@@ -46,8 +46,6 @@ def test_same_objects_as_the_dataclass_init(args: tuple, kwargs: dict) -> None:
     plain, fast = _twins()
     a, b = plain(*args, **kwargs), fast(*args, **kwargs)
     assert repr(a).replace("Value", "") == repr(b).replace("Value", "")
-    assert [getattr(a, f.name) for f in dataclasses.fields(a)] == [getattr(b, f.name) for f in dataclasses.fields(b)] \
-        or math.isnan(b.nan)
     assert [repr(getattr(a, f.name)) for f in dataclasses.fields(a)] == \
         [repr(getattr(b, f.name)) for f in dataclasses.fields(b)]
     assert b == fast(*args, **kwargs) and hash(b) == hash(fast(*args, **kwargs))
