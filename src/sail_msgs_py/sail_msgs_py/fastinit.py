@@ -16,18 +16,17 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
+import types
 from typing import Any, TypeVar
 
 T = TypeVar("T")
 
 
 def _member(cls: type, name: str) -> Any:
-    for k in cls.__mro__:
-        d = k.__dict__.get(name)
-        if d is not None:
-            if type(d).__name__ != "member_descriptor":
-                break
-            return d
+    """The slot descriptor of field ``name`` (the first class of the MRO that defines the name)."""
+    d = next((k.__dict__[name] for k in cls.__mro__ if name in k.__dict__), None)
+    if isinstance(d, types.MemberDescriptorType):
+        return d
     raise TypeError(f"fast_frozen_init: {cls.__qualname__}.{name} is not a slot (use @dataclass(slots=True))")
 
 
