@@ -163,8 +163,12 @@ class GaussMarkovGusts:
             if not getattr(self, name) >= 0.0:
                 raise EnvironmentConfigError(f"wind.gusts.{name} must be >= 0, got {getattr(self, name)}")
         self._rng = np.random.default_rng([int(self.seed), 0x6A57])
-        self._arr_s = np.zeros(0)
-        self._arr_d = np.zeros(0)
+        # the grid as arrays too (for the compiled loops): views of buffers that double when full, so that
+        # drawing further costs the new points only (a copy of the whole grid per chunk grew with the run)
+        self._buf_s = np.zeros(0)
+        self._buf_d = np.zeros(0)
+        self._arr_s = self._buf_s
+        self._arr_d = self._buf_d
         # stationary start: the first grid value is drawn from the process's own distribution
         first = self._rng.standard_normal(2)
         self._speed = [float(self.speed_sigma_mps * first[0])]
@@ -186,14 +190,24 @@ class GaussMarkovGusts:
 
     def _extend_to(self, k: int) -> None:
         assert self._rng is not None
+        n0 = self._arr_s.size
         while len(self._speed) <= k + 1:
             xi = self._rng.standard_normal((2, CHUNK))
             self._speed.extend(self._ou(self._speed[-1], xi[0].tolist(), self.grid_dt_s, self.speed_tau_s,
                                         self.speed_sigma_mps))
             self._dir.extend(self._ou(self._dir[-1], xi[1].tolist(), self.grid_dt_s, self.dir_tau_s,
                                       self.dir_sigma_rad))
-        self._arr_s = np.asarray(self._speed)
-        self._arr_d = np.asarray(self._dir)
+        n = len(self._speed)
+        if n > self._buf_s.size:
+            cap = max(n, 2 * self._buf_s.size)
+            for name in ("_buf_s", "_buf_d"):
+                grown = np.empty(cap)
+                grown[:n0] = getattr(self, name)[:n0]
+                setattr(self, name, grown)
+        self._buf_s[n0:n] = self._speed[n0:n]
+        self._buf_d[n0:n] = self._dir[n0:n]
+        self._arr_s = self._buf_s[:n]
+        self._arr_d = self._buf_d[:n]
 
     def at(self, t_s: float) -> tuple[float, float]:
         """Gust ``(speed_mps, direction_rad)`` at time ``t_s`` >= 0 (direction CCW, ENU sense)."""

@@ -191,3 +191,23 @@ def test_gust_grid_and_lookup_are_the_numpy_scalar_arithmetic() -> None:
         f = x - k
         want = (speed[k] * (1.0 - f) + speed[k + 1] * f, direction[k] * (1.0 - f) + direction[k + 1] * f)
         assert type(gs) is float and (gs.hex(), gd.hex()) == (float(want[0]).hex(), float(want[1]).hex())
+
+
+def test_gust_grid_arrays_grow_by_doubling_and_hold_the_lists_values() -> None:
+    """Each extension copies the new points only (buffers that double): the arrays handed to the compiled
+    loops are views whose earlier values never change, and they always equal the grid's lists."""
+    from sail_sim.wind import CHUNK
+
+    g = GaussMarkovGusts(0.6, 30.0, math.radians(6.0), 120.0, seed=9)
+    views = []
+    for chunk in range(1, 12):
+        speed, direction = g.grid_until(chunk * CHUNK * 0.1)
+        views.append((speed, speed.copy(), direction, direction.copy()))
+        np.testing.assert_array_equal(speed, np.array(g._speed))
+        np.testing.assert_array_equal(direction, np.array(g._dir))
+        capacity = g._buf_s.size
+        assert speed.size <= capacity < 2 * speed.size + 1 and g._buf_d.size == capacity
+        assert speed.base is not None and direction.base is not None  # views, not a copy of the grid
+    for speed, speed0, direction, direction0 in views:  # later growth left every earlier view alone
+        np.testing.assert_array_equal(speed, speed0)
+        np.testing.assert_array_equal(direction, direction0)
