@@ -53,7 +53,8 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
                 sheet: np.ndarray, wind_base: np.ndarray, gust_speed_mps: np.ndarray, gust_dir_rad: np.ndarray,
                 gust_dt_s: float, wind_buf: np.ndarray, current: np.ndarray, wave: np.ndarray, t: float, dt: float,
                 P: np.ndarray, scratch: np.ndarray, set_done_s: float, set_target: float, reef_target: float,
-                reef_step: float, bounds: np.ndarray, rec_t: np.ndarray, rec: np.ndarray) -> tuple[int, float]:
+                reef_step: float, bounds: np.ndarray, rec_t: np.ndarray, rec: np.ndarray, last: np.ndarray
+                ) -> tuple[int, float]:
     """Advance ``state`` (N, NX) by up to ``n_steps`` RK4 steps of ``dt`` from time ``t``; returns (steps done, t).
 
     ``wind_base`` (N, 2) is the ENU base wind (m/s); with a non-empty gust grid (``gust_speed_mps``,
@@ -64,7 +65,8 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
     step whose state leaves ``bounds`` (or is not finite), so the caller's guard reports that instant.
     With ``rec_t`` of length >= ``n_steps`` (else empty), the time after each step goes to ``rec_t[j]``
     and the observables then (:func:`sail_sim.observables.batch_outputs`, the wind of that time) to
-    ``rec[j]`` (N, NO).
+    ``rec[j]`` (N, NO). With ``last`` of shape (N, NO) (else empty), the observables after the last step
+    done (the early stop's instant included) go there: what ``Simulator.outputs_array`` then returns.
 
     It runs without the GIL (``nogil``, in the ahead-of-time build too): another Python thread can format
     the rows of the last call meanwhile (``sailbot open-loop`` does). It touches no Python object; the
@@ -72,6 +74,7 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
     """
     gusts = gust_speed_mps.size > 0
     w = wind_base
+    done = n_steps
     for j in range(n_steps):
         if gusts:
             gusted_wind(t, wind_base, gust_speed_mps, gust_dir_rad, gust_dt_s, wind_buf)
@@ -84,15 +87,29 @@ def rk4_advance(n_steps: int, state: np.ndarray, rudder: np.ndarray, rudder_cmd:
             d = reef_target - P[P_REEF]
             P[P_REEF] = reef_target if abs(d) <= reef_step else P[P_REEF] + math.copysign(reef_step, d)
         if rec_t.size > 0:
-            w_now = wind_base
-            if gusts:
-                gusted_wind(t, wind_base, gust_speed_mps, gust_dir_rad, gust_dt_s, wind_buf)
-                w_now = wind_buf
             rec_t[j] = t
-            batch_outputs(state, rudder, sheet, w_now, current, wave, t, P, rec[j])
+            outputs_at(t, state, rudder, sheet, wind_base, gust_speed_mps, gust_dir_rad, gust_dt_s, wind_buf,
+                       current, wave, P, rec[j])
         if first_out_of_bounds(state, bounds) >= 0:
-            return j + 1, t
-    return n_steps, t
+            done = j + 1
+            break
+    if last.size > 0:
+        outputs_at(t, state, rudder, sheet, wind_base, gust_speed_mps, gust_dir_rad, gust_dt_s, wind_buf, current,
+                   wave, P, last)
+    return done, t
+
+
+@njit(cache=True)
+def outputs_at(t: float, state: np.ndarray, rudder: np.ndarray, sheet: np.ndarray, wind_base: np.ndarray,
+               gust_speed_mps: np.ndarray, gust_dir_rad: np.ndarray, gust_dt_s: float, wind_buf: np.ndarray,
+               current: np.ndarray, wave: np.ndarray, P: np.ndarray, out: np.ndarray) -> None:
+    """The observables at ``t`` into ``out`` (N, NO) (:func:`sail_sim.observables.batch_outputs`), in the wind of
+    that instant: ``wind_base``, gusted into ``wind_buf`` with a non-empty grid (:func:`gusted_wind`)."""
+    w_now = wind_base
+    if gust_speed_mps.size > 0:
+        gusted_wind(t, wind_base, gust_speed_mps, gust_dir_rad, gust_dt_s, wind_buf)
+        w_now = wind_buf
+    batch_outputs(state, rudder, sheet, w_now, current, wave, t, P, out)
 
 
 THREADS = "threads"

@@ -40,6 +40,7 @@ from sail_sim.wind import ConstantWind, apply_gust
 
 _NO_GUSTS = np.zeros(0)
 _NO_RECORD = (np.zeros(0), np.zeros((0, 1, ob.NO)))
+_NO_LAST = np.zeros((0, ob.NO))
 
 
 @dataclass(frozen=True)
@@ -318,10 +319,10 @@ class Simulator:
         self._rk4_advance(0, self.state, self.rudder_rad, self._cmd_r, self._cmd_s, self._sheet, self._wind_buf,
                           _NO_GUSTS, _NO_GUSTS, 1.0, self._wind_buf, self._wind_buf, self._wave, self.t_s,
                           self.dt_s, self._P, self._scratch, self._set_done_s, float(self._set_target),
-                          self._reef_target, 0.0, BOUNDS, *_NO_RECORD)
+                          self._reef_target, 0.0, BOUNDS, *_NO_RECORD, _NO_LAST)
 
     def advance(self, n_steps: int, rudder_cmd_rad: np.ndarray | float, sheet_cmd_rad: np.ndarray | float,
-                record: tuple[np.ndarray, np.ndarray] | None = None) -> int:
+                record: tuple[np.ndarray, np.ndarray] | None = None, out: np.ndarray | None = None) -> int:
         """``n_steps`` calls of :meth:`step` with these commands, in one compiled call when the environment allows.
 
         Bit-identical to stepping one ``dt`` at a time (:mod:`sail_sim.advance`). The compiled path
@@ -330,25 +331,35 @@ class Simulator:
         is not finite or out of the divergence bounds (:data:`sail_sim.divergence.BOUNDS`), so that a
         :class:`~sail_sim.divergence.DivergenceGuard` checked afterwards reports that instant.
         With ``record = (t_s, rows)``, arrays of shapes (>= n_steps,) and (>= n_steps, N, NO), the time
-        and :meth:`outputs_array` after each step are written to ``t_s[j]`` and ``rows[j]``.
+        and :meth:`outputs_array` after each step are written to ``t_s[j]`` and ``rows[j]``. With ``out``, a
+        C-contiguous float64 array of shape (N, NO), :meth:`outputs_array` after the last step done is written
+        there (in the compiled call: an engine that reads the physics at the next event needs no second call).
         Returns the number of steps done.
         """
         n = int(n_steps)
         if n <= 0:
             return 0
+        if out is not None and not (isinstance(out, np.ndarray) and out.shape == (self.n, ob.NO)
+                                    and out.dtype == np.float64 and out.flags.c_contiguous and out.flags.writeable):
+            got = f"{type(out).__name__} {getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}".rstrip()
+            raise SimulatorError(f"advance(out=...) must be a writeable C-contiguous float64 array of shape "
+                                 f"({self.n}, {ob.NO}), got {got}")
         self._set_cmd(self._cmd_r, rudder_cmd_rad, "rudder_cmd_rad")
         self._set_cmd(self._cmd_s, sheet_cmd_rad, "sheet_cmd_rad")
         e = self.env
-        if not (self.compiled_advance and isinstance(e.wind.base, ConstantWind)
-                and isinstance(e.current, UniformCurrent) and e.wave_field is None):
+        if not self.advance_is_compiled:
+            done = n
             for k in range(n):
                 self.step(self._cmd_r, self._cmd_s)
                 if record is not None:
                     record[0][k] = self.t_s
                     record[1][k] = self.outputs_array()
                 if first_out_of_bounds(self.state, BOUNDS) >= 0:
-                    return k + 1
-            return n
+                    done = k + 1
+                    break
+            if out is not None:
+                out[:] = self.outputs_array()
+            return done
         if self._wind_base is None or self._cur_const is None:
             self._env_now()  # the constant base wind and current, computed once as step() does
         assert self._wind_base is not None and self._cur_const is not None
@@ -362,10 +373,19 @@ class Simulator:
                                     self._wind_base, gs, gd, gdt, self._wind_buf, self._cur_const, self._wave,
                                     self.t_s, self.dt_s, self._P, self._scratch, self._set_done_s,
                                     float(self._set_target), self._reef_target, self._reef_rate * self.dt_s, BOUNDS,
-                                    *(record if record is not None else _NO_RECORD))
+                                    *(record if record is not None else _NO_RECORD),
+                                    _NO_LAST if out is None else out)
         self._steps += int(done)
         self.t_s = float(t)
         return int(done)
+
+    @property
+    def advance_is_compiled(self) -> bool:
+        """Whether :meth:`advance` runs in one compiled call: :attr:`compiled_advance` is on and the environment
+        is one the kernel serves (a constant base wind, gusted or not; a uniform current; waves not from a file)."""
+        e = self.env
+        return (self.compiled_advance and isinstance(e.wind.base, ConstantWind)
+                and isinstance(e.current, UniformCurrent) and e.wave_field is None)
 
     def _set_cmd(self, buf: np.ndarray, x: np.ndarray | float, name: str) -> None:
         if isinstance(x, float | int):

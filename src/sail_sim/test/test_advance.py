@@ -186,3 +186,45 @@ def test_advance_lets_other_python_threads_run(aot: bool) -> None:
     res = subprocess.run([sys.executable, "-c", GIL_RUN], env=env, capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr
     assert res.stdout.split() == [str(aot), "True"]
+
+
+@pytest.mark.parametrize("threads", [1, 2], ids=["serial", "2-threads"])
+@pytest.mark.parametrize("compiled", [True, False], ids=["compiled", "python-steps"])
+def test_advance_out_is_the_outputs_after_its_last_step(compiled: bool, threads: int) -> None:
+    """advance(out=...) writes what outputs_array() returns after the call, bit for bit, in the compiled call
+    (gusts: the wind of the end instant) and in the Python steps, and leaves the stepping unchanged."""
+    n_boats = 3 if threads == 1 else THREADED_MIN_BOATS
+    ref, fast = _pair(ALL_FORCES, n_boats=n_boats, threads=threads)
+    fast.compiled_advance = compiled
+    out = np.full((n_boats, ob.NO), np.nan)
+    for i, (rud, sheet) in enumerate([(0.05, 0.6), (-0.15, 1.2), (0.0, 0.9)] * 3):
+        n = 3 + 5 * i
+        if i == 2:
+            assert ref.request_reef(0.6) == fast.request_reef(0.6)
+        assert ref.advance(n, rud, sheet) == fast.advance(n, rud, sheet, out=out) == n
+        assert fast.state.tobytes() == ref.state.tobytes(), i
+        assert out.tobytes() == ref.outputs_array().tobytes() == fast.outputs_array().tobytes(), i
+        out[:] = np.nan
+
+
+def test_advance_out_at_an_early_stop_is_the_instant_of_the_stop() -> None:
+    boat = load_boat("first_class_8")
+    env = {"wind": {"from_deg": 0.0, "speed_mps": 30.0}}
+    sim = Simulator(boat, environment_from_config(env, seed=1), dt_s=1.0)
+    sim.reset(u_mps=40.0, r_radps=3.0)
+    out = np.zeros((1, ob.NO))
+    done = sim.advance(10_000, 0.5, 1.5, out=out)
+    assert done < 10_000
+    np.testing.assert_array_equal(out, sim.outputs_array())  # NaN where the diverged state is NaN
+
+
+@pytest.mark.parametrize("bad", [np.zeros((2, ob.NO)), np.zeros((1, ob.NO), dtype=np.float32),
+                                 np.zeros((1, 2 * ob.NO))[:, ::2], [[0.0] * ob.NO]],
+                         ids=["shape", "dtype", "layout", "list"])
+def test_advance_out_of_the_wrong_kind_is_refused_before_any_step(bad: object) -> None:
+    sim = Simulator(load_boat("first_class_8"), environment_from_config(ALL_FORCES, seed=1))
+    before = sim.state.tobytes()
+    with pytest.raises(SimulatorError, match=rf"advance\(out=\.\.\.\) must be a writeable C-contiguous float64 "
+                                             rf"array of shape \(1, {ob.NO}\), got "):
+        sim.advance(5, 0.0, 0.5, out=bad)  # type: ignore[arg-type]
+    assert sim.t_s == 0.0 and sim.state.tobytes() == before

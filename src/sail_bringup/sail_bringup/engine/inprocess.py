@@ -3,7 +3,7 @@
 Discrete-event loop on the physics grid ``t_k = k * dt`` (the simulator's step): at each ``t_k``
 
 1. the sensor emulators that are due sample the ground truth (boat 0's row of
-   ``Simulator.outputs_array()`` is only computed when a sensor or a trajectory row needs it), through
+   ``Simulator.outputs_array()``, which the advance's compiled call leaves in its ``out`` buffer), through
    the values ``sim_node`` publishes (:func:`sail_sim.sensors.truth.published_truth_of`, the builder of
    ``published_truth``, which a trajectory row due at the same step reuses), and their readings reach
    the pilot as the pilot nodes read them from the sensor topics (:func:`sail_msgs_py.msgconv.through_wire`);
@@ -142,13 +142,17 @@ class _Run:
         suite_next = suite.next_event_s()
         pilot_next = pilot.next_due_s()
         k_suite = k_pilot = -1  # the steps at which suite_next and pilot_next fall due (-1: not known yet)
+        # the outputs after each advance, computed in its compiled call (a Python-stepped environment, a field
+        # file's, reads them at the event itself: a boat that leaves the file's area stops the run there)
+        after = np.empty((sim.n, ob.NO)) if sim.advance_is_compiled else None
+        fresh = False  # whether `after` holds the outputs of step k
         k = 0
         while True:
             t = quantize_s(k * dt)  # the clock of the graph's lock-step: integer ns
             row_due = k % traj_every == 0 or k == n_steps
             out = truth = None
             if suite_next <= t + 1e-9:
-                out = _boat_outputs(sim)
+                out = after[0].tolist() if fresh and after is not None else _boat_outputs(sim)
                 truth = _published(out, t)  # what sim_node publishes: the sensors' truth, and the row's
                 # the readings as the pilot nodes read them back from the sensor topics
                 port.push(*(None if r is None else through_wire(r) for r in suite.sample(truth.sample())))
@@ -161,7 +165,9 @@ class _Run:
                 self._drain()
             done = pilot.done and opts.stop_when_done
             if row_due or done:
-                self._row(t, out if out is not None else _boat_outputs(sim), truth)
+                if out is None:
+                    out = after[0].tolist() if fresh and after is not None else _boat_outputs(sim)
+                self._row(t, out, truth)
             self.t_end_s = t
             if done or k == n_steps:
                 break
@@ -179,7 +185,8 @@ class _Run:
                 if k_pilot <= k:
                     k_pilot = _first_step_due(pilot_next, k, dt, 0.0)
                 k_next = min(n_steps, (k // traj_every + 1) * traj_every, k_suite, k_pilot)
-            k += sim.advance(k_next - k, latch.rudder_rad, latch.sheet_rad)
+            k += sim.advance(k_next - k, latch.rudder_rad, latch.sheet_rad, out=after)
+            fresh = after is not None
             guard.check()  # a diverging integration stops the run (DivergenceError, exit code 2)
             if bar is not None and k - self._bar_k >= PROGRESS_EVERY_STEPS:
                 bar.update((k - self._bar_k) * dt)

@@ -40,6 +40,7 @@ def _sail(sim: object, n: int) -> None:
     sim.forces()
     sim.advance(20, r, 0.5)
     sim.advance(10, r, 0.5, record=(np.empty(10), np.empty((10, n, NO))))
+    sim.advance(10, r, 0.5, out=np.empty((n, NO)))
     sim.request_reef(0.5)
     sim.advance(40, 0.02, 0.5)
     for s in (SET_SPINNAKER, SET_UPWIND):
