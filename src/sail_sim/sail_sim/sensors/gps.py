@@ -25,6 +25,7 @@ from sail_msgs_py.readings import GpsReading
 from sail_msgs_py.validation import Validated, ValidationError, choice, free, param
 from sail_sim.sensors.base import EPS_S, SampleClock
 from sail_sim.sensors.errors import SensorConfigError
+from sail_sim.sensors.noise import NormalStream
 from sail_sim.sensors.truth import TruthSample
 
 DROPOUT_MODES = ("silent", "invalid")
@@ -79,7 +80,7 @@ class GpsEmulator:
         self.config = config
         self.origin_lat_deg = float(origin_lat_deg)
         self.origin_lon_deg = float(origin_lon_deg)
-        self._rng = rng
+        self._noise = NormalStream(rng)
         self._clock = SampleClock(config.rate_hz)
         self._pending: deque[GpsReading] = deque()
         self._err_m: tuple[float, float] | None = None
@@ -99,7 +100,7 @@ class GpsEmulator:
         if sigma == 0.0:
             return 0.0, 0.0
         tau = self.config.position_tau_s
-        w0, w1 = self._rng.standard_normal(2).tolist()
+        w0, w1 = self._noise.take(2)
         if self._err_m is None or tau == 0.0:
             err = (sigma * w0, sigma * w1)
         else:
@@ -126,7 +127,7 @@ class GpsEmulator:
         )
         ve, vn = truth.vel_ground_enu_mps
         if cfg.velocity_sigma_mps > 0.0:
-            n0, n1 = self._rng.standard_normal(2).tolist()  # the same draws as floats; sigma * n as numpy does
+            n0, n1 = self._noise.take(2)  # sigma * n as numpy does on the draws
             ve, vn = ve + n0 * cfg.velocity_sigma_mps, vn + n1 * cfg.velocity_sigma_mps
         sog = math.hypot(ve, vn)
         cog = math.atan2(vn, ve) if sog > 0.0 else truth.yaw_enu_rad

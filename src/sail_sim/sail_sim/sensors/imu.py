@@ -23,6 +23,7 @@ from sail_msgs_py.readings import ImuReading
 from sail_msgs_py.validation import Validated, ValidationError, param, vector
 from sail_sim.sensors.base import SampleClock
 from sail_sim.sensors.errors import SensorConfigError
+from sail_sim.sensors.noise import NormalStream
 from sail_sim.sensors.truth import TruthSample
 
 STANDARD_GRAVITY_MPS2 = 9.80665
@@ -66,7 +67,7 @@ class ImuEmulator:
 
     def __init__(self, config: ImuConfig, rng: np.random.Generator) -> None:
         self.config = config
-        self._rng = rng
+        self._noise = NormalStream(rng)
         self._clock = SampleClock(config.rate_hz)
         self._bias_walk_rad = 0.0
         self._last_t_s: float | None = None
@@ -85,7 +86,7 @@ class ImuEmulator:
         if not self._clock.take(truth.t_s):
             return None
         cfg = self.config
-        n = self._rng.standard_normal(10).tolist()  # the same draws, as Python floats
+        n = self._noise.take(10)
         if cfg.heading_bias_walk_radps > 0.0 and self._last_t_s is not None:
             dt = max(truth.t_s - self._last_t_s, 0.0)
             self._bias_walk_rad += cfg.heading_bias_walk_radps * math.sqrt(dt) * n[9]

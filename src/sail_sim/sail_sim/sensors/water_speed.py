@@ -18,6 +18,7 @@ from sail_msgs_py.readings import WaterSpeedReading
 from sail_msgs_py.validation import Validated, ValidationError, flag, param
 from sail_sim.sensors.base import SampleClock
 from sail_sim.sensors.errors import SensorConfigError
+from sail_sim.sensors.noise import NormalStream
 from sail_sim.sensors.truth import TruthSample
 
 
@@ -52,7 +53,7 @@ class WaterSpeedEmulator:
 
     def __init__(self, config: WaterSpeedConfig, rng: np.random.Generator) -> None:
         self.config = config
-        self._rng = rng
+        self._noise = NormalStream(rng)
         self._clock = SampleClock(config.rate_hz)
         self.stalled = True
 
@@ -69,7 +70,7 @@ class WaterSpeedEmulator:
         speed = abs(u)
         threshold = cfg.restart_mps if self.stalled else cfg.stall_speed_mps
         self.stalled = speed < threshold
-        noise = float(self._rng.standard_normal())  # drawn every sample: the stream does not depend on speed
+        noise = self._noise.one()  # drawn every sample: the stream does not depend on speed
         if self.stalled:
             return WaterSpeedReading(truth.t_s, 0.0, valid=True)
         value = max(0.0, cfg.scale_factor * speed + cfg.speed_sigma_mps * noise)

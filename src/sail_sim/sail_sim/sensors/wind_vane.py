@@ -27,6 +27,7 @@ from sail_msgs_py.readings import WindReading
 from sail_msgs_py.validation import Validated, ValidationError, flag, param
 from sail_sim.sensors.base import SampleClock
 from sail_sim.sensors.errors import SensorConfigError
+from sail_sim.sensors.noise import NormalStream
 from sail_sim.sensors.truth import TruthSample
 
 
@@ -76,7 +77,7 @@ class WindVaneEmulator:
 
     def __init__(self, config: WindVaneConfig, rng: np.random.Generator) -> None:
         self.config = config
-        self._rng = rng
+        self._noise = NormalStream(rng)
         self._clock = SampleClock(config.rate_hz)
 
     def next_event_s(self) -> float:
@@ -90,8 +91,8 @@ class WindVaneEmulator:
         cfg = self.config
         vx, vy, _ = apparent_wind_flu(truth, cfg.masthead_x_m, cfg.masthead_z_m, cfg.heel)
         clean = WindReading.from_velocity_flu(truth.t_s, vx, vy)
-        n = self._rng.standard_normal(2)
-        awa = clean.awa_rad + cfg.angle_offset_rad + cfg.angle_sigma_rad * float(n[0])
+        n0, n1 = self._noise.take(2)
+        awa = clean.awa_rad + cfg.angle_offset_rad + cfg.angle_sigma_rad * n0
         sigma_v = math.hypot(cfg.speed_sigma_mps, cfg.speed_sigma_frac * clean.aws_mps)
-        aws = max(0.0, clean.aws_mps + sigma_v * float(n[1]))
+        aws = max(0.0, clean.aws_mps + sigma_v * n1)
         return WindReading(truth.t_s, (awa + math.pi) % (2.0 * math.pi) - math.pi, aws)
