@@ -206,11 +206,12 @@ def through_wire(r: GpsReading | WindReading | ImuReading | WaterSpeedReading) -
     SOG/COG from the ENU velocity, sigmas through their variances). A test checks it against the messages."""
     t = quantize_s(r.stamp_s)
     if isinstance(r, GpsReading):
-        ve, vn = (float(v) for v in r.vel_enu_mps)
-        return _gps_reading(t, float(r.lat_deg), float(r.lon_deg), ve, vn, float(r.horizontal_sigma_m) ** 2, r.valid)
+        ve, vn = r.vel_enu_mps
+        return _gps_reading(t, float(r.lat_deg), float(r.lon_deg), float(ve), float(vn),
+                            float(r.horizontal_sigma_m) ** 2, r.valid)
     if isinstance(r, WindReading):
-        vx, vy = (float(v) for v in r.velocity_flu_mps)
-        return WindReading.from_velocity_flu(t, vx, vy)
+        vx, vy = r.velocity_flu_mps
+        return WindReading.from_velocity_flu(t, float(vx), float(vy))
     if isinstance(r, ImuReading):
         q = quaternion_from_rpy(r.roll_rad, r.pitch_rad, r.yaw_enu_rad)
         roll, pitch, yaw = rpy_from_quaternion(*q)

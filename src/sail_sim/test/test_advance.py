@@ -218,9 +218,14 @@ def test_advance_out_at_an_early_stop_is_the_instant_of_the_stop() -> None:
     np.testing.assert_array_equal(out, sim.outputs_array())  # NaN where the diverged state is NaN
 
 
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a
+
+
 @pytest.mark.parametrize("bad", [np.zeros((2, ob.NO)), np.zeros((1, ob.NO), dtype=np.float32),
-                                 np.zeros((1, 2 * ob.NO))[:, ::2], [[0.0] * ob.NO]],
-                         ids=["shape", "dtype", "layout", "list"])
+                                 np.zeros((1, 2 * ob.NO))[:, ::2], _read_only(np.zeros((1, ob.NO))),
+                                 [[0.0] * ob.NO]], ids=["shape", "dtype", "layout", "read-only", "list"])
 def test_advance_out_of_the_wrong_kind_is_refused_before_any_step(bad: object) -> None:
     sim = Simulator(load_boat("first_class_8"), environment_from_config(ALL_FORCES, seed=1))
     before = sim.state.tobytes()

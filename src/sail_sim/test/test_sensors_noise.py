@@ -37,7 +37,7 @@ def test_the_default_block_spans_many_samples_and_the_values_are_unit_normal() -
 
 
 def test_bad_arguments_are_refused_naming_them() -> None:
-    with pytest.raises(TypeError, match="NormalStream needs a numpy.random.Generator, got RandomState"):
+    with pytest.raises(TypeError, match=r"NormalStream needs a numpy\.random\.Generator, got RandomState"):
         NormalStream(np.random.RandomState(1))  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="NormalStream block must be an integer >= 1, got 0"):
         NormalStream(np.random.default_rng(1), block=0)
