@@ -28,6 +28,7 @@
   <exec_depend>python3-xarray-pip</exec_depend>
   <exec_depend>python3-netcdf4-pip</exec_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
