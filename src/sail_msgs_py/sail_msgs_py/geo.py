@@ -80,19 +80,25 @@ def _geodetic_to_ecef(lat_rad: Any, lon_rad: Any, h_m: Any = 0.0, xp: Any = np) 
     return x, y, z
 
 
+_EP2_B = (WGS84_A_M**2 - WGS84_B_M**2) / WGS84_B_M**2 * WGS84_B_M
+"""The second eccentricity squared times b (m): Bowring's constant, as his formula's first product."""
+_E2_A = WGS84_E2 * WGS84_A_M
+"""e^2 a (m), as Bowring's formula's first product."""
+
+
 def _ecef_to_geodetic(x: Any, y: Any, z: Any, xp: Any = np) -> tuple[Any, Any, Any]:
     """ECEF (m) to geodetic latitude, longitude (rad) and height (m); Bowring plus Newton refinement."""
-    lon = xp.arctan2(y, x)
+    sin, cos, sqrt, atan2 = xp.sin, xp.cos, xp.sqrt, xp.arctan2  # looked up once (the GPS's hot path)
+    lon = atan2(y, x)
     p = xp.hypot(x, y)
-    ep2 = (WGS84_A_M**2 - WGS84_B_M**2) / WGS84_B_M**2
-    theta = xp.arctan2(z * WGS84_A_M, p * WGS84_B_M)
-    lat = xp.arctan2(z + ep2 * WGS84_B_M * xp.sin(theta) ** 3, p - WGS84_E2 * WGS84_A_M * xp.cos(theta) ** 3)
+    theta = atan2(z * WGS84_A_M, p * WGS84_B_M)
+    lat = atan2(z + _EP2_B * sin(theta) ** 3, p - _E2_A * cos(theta) ** 3)
     for _ in range(2):  # Bowring is already ~1e-9 m at the surface; two fixed-point steps make it exact
-        sl = xp.sin(lat)
-        n = WGS84_A_M / xp.sqrt(1.0 - WGS84_E2 * sl * sl)
-        lat = xp.arctan2(z + WGS84_E2 * n * sl, p)
-    sl, cl = xp.sin(lat), xp.cos(lat)
-    n = WGS84_A_M / xp.sqrt(1.0 - WGS84_E2 * sl * sl)
+        sl = sin(lat)
+        n = WGS84_A_M / sqrt(1.0 - WGS84_E2 * sl * sl)
+        lat = atan2(z + WGS84_E2 * n * sl, p)
+    sl, cl = sin(lat), cos(lat)
+    n = WGS84_A_M / sqrt(1.0 - WGS84_E2 * sl * sl)
     # Height, robust at both the equator and the poles.
     h = p * cl + z * sl - n * (1.0 - WGS84_E2 * sl * sl)
     return lat, lon, h
@@ -205,11 +211,12 @@ def enu_to_latlon(
     def point(up: Any) -> tuple[Any, Any, Any]:
         return (x0 + e * ex + n * nx + up * ux, y0 + e * ey + n * ny + up * uy, z0 + e * ez + n * nz + up * uz)
 
+    sin, cos = xp.sin, xp.cos
     for _ in range(6):  # Newton on the up offset so that the point lies on the ellipsoid (h = 0)
         lat, lon, h = _ecef_to_geodetic(*point(up_m), xp=xp)
         # dh/du = the dot product of the local normal with the origin's up axis
-        cos_lat = xp.cos(lat)
-        up_m = up_m - h / (cos_lat * xp.cos(lon) * ux + cos_lat * xp.sin(lon) * uy + xp.sin(lat) * uz)
+        cos_lat = cos(lat)
+        up_m = up_m - h / (cos_lat * cos(lon) * ux + cos_lat * sin(lon) * uy + sin(lat) * uz)
         if (abs(h) < 1e-7) if scalar else bool(np.all(np.abs(h) < 1e-7)):
             break
     lat, lon, _ = _ecef_to_geodetic(*point(up_m), xp=xp)
