@@ -342,7 +342,10 @@ class Simulator:
             return 0
         if out is not None and not (type(out) is np.ndarray and out.shape == (self.n, ob.NO)
                                     and out.dtype == np.float64 and out.flags.num & _C_WRITEABLE == _C_WRITEABLE):
-            got = f"{type(out).__name__} {getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}".rstrip()
+            got = type(out).__name__
+            if isinstance(out, np.ndarray):
+                layout = "C-contiguous" if out.flags.c_contiguous else "not C-contiguous"
+                got += f" of shape {out.shape}, {out.dtype}, {layout}{'' if out.flags.writeable else ', read-only'}"
             raise SimulatorError(f"advance(out=...) must be a writeable C-contiguous float64 array of shape "
                                  f"({self.n}, {ob.NO}), got {got}")
         self._set_cmd(self._cmd_r, rudder_cmd_rad, "rudder_cmd_rad")

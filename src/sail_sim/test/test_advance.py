@@ -223,13 +223,16 @@ def _read_only(a: np.ndarray) -> np.ndarray:
     return a
 
 
-@pytest.mark.parametrize("bad", [np.zeros((2, ob.NO)), np.zeros((1, ob.NO), dtype=np.float32),
-                                 np.zeros((1, 2 * ob.NO))[:, ::2], _read_only(np.zeros((1, ob.NO))),
-                                 [[0.0] * ob.NO]], ids=["shape", "dtype", "layout", "read-only", "list"])
-def test_advance_out_of_the_wrong_kind_is_refused_before_any_step(bad: object) -> None:
+@pytest.mark.parametrize(("bad", "got"), [
+    (np.zeros((2, ob.NO)), rf"ndarray of shape \(2, {ob.NO}\), float64, C-contiguous$"),
+    (np.zeros((1, ob.NO), dtype=np.float32), rf"ndarray of shape \(1, {ob.NO}\), float32, C-contiguous$"),
+    (np.zeros((1, 2 * ob.NO))[:, ::2], rf"ndarray of shape \(1, {ob.NO}\), float64, not C-contiguous$"),
+    (_read_only(np.zeros((1, ob.NO))), rf"ndarray of shape \(1, {ob.NO}\), float64, C-contiguous, read-only$"),
+    ([[0.0] * ob.NO], r"list$")], ids=["shape", "dtype", "layout", "read-only", "list"])
+def test_advance_out_of_the_wrong_kind_is_refused_before_any_step(bad: object, got: str) -> None:
     sim = Simulator(load_boat("first_class_8"), environment_from_config(ALL_FORCES, seed=1))
     before = sim.state.tobytes()
     with pytest.raises(SimulatorError, match=rf"advance\(out=\.\.\.\) must be a writeable C-contiguous float64 "
-                                             rf"array of shape \(1, {ob.NO}\), got "):
+                                             rf"array of shape \(1, {ob.NO}\), got {got}"):
         sim.advance(5, 0.0, 0.5, out=bad)  # type: ignore[arg-type]
     assert sim.t_s == 0.0 and sim.state.tobytes() == before
