@@ -41,7 +41,6 @@ from sail_sim.wind import ConstantWind, apply_gust
 _NO_GUSTS = np.zeros(0)
 _NO_RECORD = (np.zeros(0), np.zeros((0, 1, ob.NO)))
 _NO_LAST = np.zeros((0, ob.NO))
-_C_WRITEABLE = 0x1 | 0x400  # numpy's C_CONTIGUOUS and WRITEABLE flag bits (ndarray.flags.num)
 
 
 @dataclass(frozen=True)
@@ -341,7 +340,7 @@ class Simulator:
         if n <= 0:
             return 0
         if out is not None and not (type(out) is np.ndarray and out.shape == (self.n, ob.NO)
-                                    and out.dtype == np.float64 and out.flags.num & _C_WRITEABLE == _C_WRITEABLE):
+                                    and out.dtype == np.float64 and out.flags.c_contiguous and out.flags.writeable):
             got = type(out).__name__
             if isinstance(out, np.ndarray):
                 layout = "C-contiguous" if out.flags.c_contiguous else "not C-contiguous"

@@ -145,14 +145,14 @@ class _Run:
         # the outputs after each advance, computed in its compiled call (a Python-stepped environment, a field
         # file's, reads them at the event itself: a boat that leaves the file's area stops the run there)
         after = np.empty((sim.n, ob.NO)) if sim.advance_is_compiled else None
-        fresh = False  # whether `after` holds the outputs of step k
+        ready = None  # `after` once it holds the outputs of step k
         k = 0
         while True:
             t = quantize_s(k * dt)  # the clock of the graph's lock-step: integer ns
             row_due = k % traj_every == 0 or k == n_steps
             out = truth = None
             if suite_next <= t + 1e-9:
-                out = after[0].tolist() if fresh and after is not None else _boat_outputs(sim)
+                out = ready[0].tolist() if ready is not None else _boat_outputs(sim)
                 truth = _published(out, t)  # what sim_node publishes: the sensors' truth, and the row's
                 # the readings as the pilot nodes read them back from the sensor topics
                 port.push(*(None if r is None else through_wire(r) for r in suite.sample(truth.sample())))
@@ -166,7 +166,7 @@ class _Run:
             done = pilot.done and opts.stop_when_done
             if row_due or done:
                 if out is None:
-                    out = after[0].tolist() if fresh and after is not None else _boat_outputs(sim)
+                    out = ready[0].tolist() if ready is not None else _boat_outputs(sim)
                 self._row(t, out, truth)
             self.t_end_s = t
             if done or k == n_steps:
@@ -186,7 +186,7 @@ class _Run:
                     k_pilot = _first_step_due(pilot_next, k, dt, 0.0)
                 k_next = min(n_steps, (k // traj_every + 1) * traj_every, k_suite, k_pilot)
             k += sim.advance(k_next - k, latch.rudder_rad, latch.sheet_rad, out=after)
-            fresh = after is not None
+            ready = after
             guard.check()  # a diverging integration stops the run (DivergenceError, exit code 2)
             if bar is not None and k - self._bar_k >= PROGRESS_EVERY_STEPS:
                 bar.update((k - self._bar_k) * dt)
