@@ -1,15 +1,18 @@
 """The arithmetic of the force model and what it costs on this machine: the benches' "limit" columns.
 
-- :func:`op_counts`: the floating-point operations of one force-and-derivative evaluation, counted in
-  the LLVM IR numba compiles for :func:`sail_sim.model.deriv_one` (one boat, one RK4 stage; wind, current
-  and waves on): basic operations (``fadd``,
-  ``fsub``, ``fmul``, ``fdiv``, ``fneg``) and calls of the math library (``sin``, ``atan2``, ...). It
-  is a static count over every branch, so it is more than one evaluation executes (the sail's
-  thin-wing branch, unused by an ORC sail plan, is in it): the limit it gives is generous.
+- :func:`op_counts`: the floating-point operations of one force-and-derivative evaluation of
+  :func:`sail_sim.model.deriv_one` (one boat, one RK4 stage; wind, current and waves on): the basic
+  operations (``fadd``, ``fsub``, ``fmul``, ``fdiv``, ``fneg``) in the LLVM IR numba compiles, and the
+  math-library calls (``sincos``, ``atan2``, ...) and square roots in the machine code it becomes (LLVM
+  merges a ``sin`` and a ``cos`` of one argument into one ``sincos`` call, which costs less than the
+  two). It is a static count over every branch, so it is more than one evaluation executes (the sail's
+  thin-wing branch, unused by an ORC sail plan, is in it).
 - :func:`op_costs_ns`: what one basic operation (8 independent multiply-add chains, numba) and one
   call of each function (a loop of independent calls) take here, in ns.
 - :func:`limit_ns_per_boat_step`: 4 evaluations (RK4 stages) at those costs: the kernel's floor if it
-  did nothing but its arithmetic, fully pipelined.
+  did nothing but its arithmetic, fully pipelined. One boat's evaluation is mostly one chain of
+  dependent operations, so the kernel cannot pipeline it fully: ``bench/math_floor.py`` measures what
+  the kernel costs with its math made cheaper or free.
 
 Imported by ``bench/physics.py`` and ``bench/mission.py``; prints nothing, asserts nothing.
 """
@@ -27,9 +30,8 @@ from numba import njit
 from sail_sim.model import deriv_one
 
 BASIC = ("fadd", "fsub", "fmul", "fdiv", "fneg")
-CALLS = {"llvm.sin.f64": "sin", "llvm.cos.f64": "cos", "atan2": "atan2", "llvm.sqrt.f64": "sqrt", "sqrt": "sqrt",
-         "llvm.exp.f64": "exp", "llvm.log.f64": "log", "llvm.log10.f64": "log10", "tanh": "tanh",
-         "llvm.pow.f64": "pow", "cosh": "cosh", "sinh": "sinh"}
+CALLS = ("sincos", "sin", "cos", "atan2", "exp", "log", "log10", "tanh", "pow", "cosh", "sinh")
+"""The math-library functions counted where the machine code calls them (``movabsq $name``)."""
 
 
 def _stage(x: np.ndarray, cr: float, sr: float, sl: float, cs: float, ss: float, wave: np.ndarray,
@@ -38,7 +40,10 @@ def _stage(x: np.ndarray, cr: float, sr: float, sl: float, cs: float, ss: float,
 
 
 def op_counts(P: np.ndarray) -> tuple[int, Counter[str]]:
-    """(basic operations, math calls by name) of one evaluation (:func:`sail_sim.model.deriv_one`) in its IR.
+    """(basic operations, math calls by name) of one evaluation (:func:`sail_sim.model.deriv_one`).
+
+    The basic operations are counted in the LLVM IR, the calls (and ``sqrt`` instructions) in the
+    machine code.
 
     One RK4 stage's work for one boat; the per-step controls (4 trig calls) and the per-batch wave depth
     factors are left out.
@@ -51,10 +56,11 @@ def op_counts(P: np.ndarray) -> tuple[int, Counter[str]]:
     fresh(x, 1.0, 0.0, 0.5, 0.9, 0.4, np.zeros(8), np.ones(3), P, np.zeros(m.NF), np.zeros(m.NX))
     ir = "\n".join(fresh.inspect_llvm().values())
     basic = sum(len(re.findall(rf"= {op}\b", ir)) for op in BASIC)
-    calls: Counter[str] = Counter()
-    for name in re.findall(r"call [^@\n]*@([\w.]+)\(", ir):
-        if name in CALLS:
-            calls[CALLS[name]] += 1
+    asm = "\n".join(fresh.inspect_asm().values())
+    calls: Counter[str] = Counter(name for name in re.findall(r"movabsq\s+\$(\w+),", asm) if name in CALLS)
+    n_sqrt = len(re.findall(r"\bv?sqrtsd\b", asm))
+    if n_sqrt:
+        calls["sqrt"] = n_sqrt
     return basic, calls
 
 
@@ -98,12 +104,14 @@ def _calls(kind: int, n: int) -> float:
             s += x ** 1.7
         elif kind == 9:
             s += math.cosh(x)
-        else:
+        elif kind == 10:
             s += math.sinh(x)
+        else:
+            s += math.sin(x) + math.cos(x)  # one sincos call (LLVM merges the two)
     return s
 
 
-KINDS = ("sin", "cos", "atan2", "sqrt", "exp", "log", "log10", "tanh", "pow", "cosh", "sinh")
+KINDS = ("sin", "cos", "atan2", "sqrt", "exp", "log", "log10", "tanh", "pow", "cosh", "sinh", "sincos")
 
 
 def _best_ns(fn, reps: int, per: int) -> float:  # type: ignore[no-untyped-def]
