@@ -177,7 +177,9 @@ def main() -> int:
     print(f"  limit: {account}")
     print(f"  kernel {got_ns:.0f} ns of CPU per boat-step (1,000 boats, all forces) against its arithmetic "
           f"{limit_ns:.0f} ns: {limit_ns / got_ns:.0%} of the limit ({got_ns / limit_ns:.2f}x it); "
-          f"2e6 boat-steps/s needs {1e9 / GOAL_BOAT_STEPS:.0f} ns")
+          f"2e6 boat-steps/s needs {1e9 / GOAL_BOAT_STEPS:.0f} ns (one boat's evaluation is mostly one chain of "
+          f"dependent operations, which no core pipelines fully: bench/math_floor.py times this kernel with its "
+          f"math made cheaper or free)")
     print(f"  load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     return 0
 
