@@ -1,8 +1,10 @@
 """What the 1,000-boat batch would cost with cheaper math: the same kernel source on counterfactual math.
 
 Issue 18 asks for 2 x 10^6 boat-steps/s on one core (500 ns a boat-step) and allows a documented
-tolerance where a change of bits buys speed. This bench measures how far that road goes before anyone
-takes it. It compiles the RK4 kernel (:func:`sail_sim.integrator.rk4_step`) three times, unchanged, on
+tolerance where a change of bits buys speed. This bench measures how far cheaper math goes in the
+scalar kernel, one boat after another: not far, because one boat's evaluation is a chain of
+dependent operations. What reaches the target is the same cheaper math with the boats side by side
+in SIMD registers (:mod:`sail_sim.vector`, ``bench/physics.py``'s vector figure). It compiles the RK4 kernel (:func:`sail_sim.integrator.rk4_step`) three times, unchanged, on
 three ``math`` modules, and times each on the same 1,000 boats (``bench/physics.py``'s batch: gusts,
 current, waves, heel; the environment held):
 

@@ -6,7 +6,9 @@
   ``Simulator.step`` and the real-time factor (goal: >= 2,000x, i.e. <= 25 us/step);
 - N boats in one batch (default 1,000): boat-steps per second (goal: >= 2e6, issue 18), through
   ``Simulator.step``, through ``Simulator.advance`` (many steps in one compiled call) and through the
-  bare RK4 kernel; and through ``Simulator.advance`` with the batch on every core (``threads``);
+  bare RK4 kernel; through ``Simulator(vector=True).advance`` (:mod:`sail_sim.vector`: the boats side
+  by side in SIMD registers, one thread); and through ``Simulator.advance`` with the batch on every
+  core (``threads``);
 - the fraction of the limit: the kernel's CPU cost per boat-step against the cost of its arithmetic
   (``bench/arith.py``: the FP operations and math calls of one evaluation in the compiled IR, at what
   they cost on this machine, times 4 RK4 stages).
@@ -145,6 +147,21 @@ def main() -> int:
           f"(Simulator.advance, 20 steps a call, all forces; goal >= {GOAL_BOAT_STEPS:.0e}: ratio "
           f"{bs / GOAL_BOAT_STEPS:.2f}, {'met' if bs >= GOAL_BOAT_STEPS else 'NOT met'})")
     adv_wall = (time.perf_counter() - t0) / k
+    # the vector kernels (sail_sim.vector): the same boats side by side in SIMD registers, one thread
+    vec = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=n, dt_s=0.05, vector=True)
+    vec.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)
+    t1 = time.perf_counter()
+    vec.advance(2, rud, she)
+    first_s = time.perf_counter() - t1
+    k, c0, t0 = 0, time.process_time(), time.perf_counter()
+    while time.perf_counter() - t0 < args.seconds:
+        k += vec.advance(20, rud, she)
+    v_wall, v_cpu = (time.perf_counter() - t0) / k, (time.process_time() - c0) / k
+    print(f"  {n} boats, vector kernels: {n / v_wall:10.3g} boat-steps/s wall, {n / v_cpu:.3g} CPU, one thread "
+          f"(Simulator(vector=True).advance, 20 steps a call, all forces; {adv_cpu / v_cpu:.2f}x the scalar kernel's "
+          f"CPU speed; goal >= {GOAL_BOAT_STEPS:.0e}: ratio {n / v_cpu / GOAL_BOAT_STEPS:.2f}, "
+          f"{'met' if n / v_cpu >= GOAL_BOAT_STEPS else 'NOT met'}; first call {first_s:.1f} s: its compilation, "
+          f"or numba's cache)")
     threads = max_threads()  # numba's limit: the CPUs this process may use, or NUMBA_NUM_THREADS
     if threads > 1:  # the same batch on every core (Simulator(threads=...), numba's parallel=True; same bits)
         par = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=n, dt_s=0.05, threads=threads)
@@ -180,6 +197,10 @@ def main() -> int:
           f"2e6 boat-steps/s needs {1e9 / GOAL_BOAT_STEPS:.0f} ns (one boat's evaluation is mostly one chain of "
           f"dependent operations, which no core pipelines fully: bench/math_floor.py times this kernel with its "
           f"math made cheaper or free)")
+    vec_ns = v_cpu / n * 1e9
+    print(f"  vector kernels {vec_ns:.0f} ns of CPU per boat-step: {limit_ns / vec_ns:.1f}x faster than the scalar "
+          f"arithmetic limit ({limit_ns:.0f} ns), as 8 boats share each instruction (AVX-512; 4 on AVX2); its "
+          f"math is sail_sim.vecmath's polynomials, no library calls")
     print(f"  load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     return 0
 

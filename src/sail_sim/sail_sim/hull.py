@@ -71,10 +71,10 @@ def resistance_n(
         fnn = 0.0
     elif cr_exp == math.floor(cr_exp) and cr_exp <= 12.0:  # integer exponent: multiply (no exp/log)
         fnn = 1.0
-        for _ in range(int(cr_exp)):
-            fnn *= fn
+        for j in range(12):  # a fixed count (the loop over boats around it vectorises): int(cr_exp) products
+            fnn = fnn * fn if j < cr_exp else fnn
     else:
-        fnn = fn**cr_exp
+        fnn = math.pow(fn, cr_exp)
     rr = rho * G_MPS2 * vol_m3 * cr_max * fnn / (fnn + fn_half_pow)
     return rf + rr
 

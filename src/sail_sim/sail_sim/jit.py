@@ -21,6 +21,8 @@ its dispatcher.
 A kernel whose loop over boats is written with :func:`prange` has a threaded twin,
 ``kernel.variant("threads", parallel=True)``: the same source compiled by numba with ``parallel=True``
 (JIT only, cached apart under its own name); each boat's arithmetic is the same, so are its bits.
+:meth:`Kernel.math_variant` compiles a kernel and everything it calls on another ``math`` module
+(:mod:`sail_sim.vecmath`, for the vector kernels).
 """
 
 from __future__ import annotations
@@ -130,6 +132,32 @@ class Kernel:
                     raise KeyError(f"{self.key}: {k.key} has no variant {name!r} yet; make it first")
                 g[glob] = k._variants[name]
             self._variants[name] = numba.njit(**(self.options | options))(self._twin(g, "__" + name))
+        return self._variants[name]
+
+    def math_variant(self, name: str, math_module: types.ModuleType, **options: Any) -> Any:
+        """numba's dispatcher of this kernel compiled on ``math_module`` instead of :mod:`math`, once per name.
+
+        In the compilation the kernel's module global ``math`` is ``math_module`` (:mod:`sail_sim.vecmath`),
+        and so it is, recursively, in every kernel it calls or inlines, whatever module they are in (each
+        gets its own variant ``name``, made here unless made before). ``options`` apply to this kernel
+        only, over its own: make a callee's variant first to give it options. The same source on other math: the vector kernels
+        (:mod:`sail_sim.vector`). JIT only, cached under ``<function>__<name>``.
+        """
+        if name not in self._variants:
+            import math
+
+            import numba
+
+            _register_typeof()
+            g = dict(_numba_globals(self.__module__))
+            # registered before its globals are filled in (numba reads them when it compiles): kernels of
+            # two modules that import each other's find each other's variant
+            self._variants[name] = numba.njit(**(self.options | options))(self._twin(g, "__" + name))
+            for glob, val in vars(sys.modules[self.__module__]).items():
+                if val is math:
+                    g[glob] = math_module
+                elif isinstance(val, Kernel):
+                    g[glob] = val.math_variant(name, math_module)
         return self._variants[name]
 
     def _twin(self, g: dict[str, Any], suffix: str) -> types.FunctionType:

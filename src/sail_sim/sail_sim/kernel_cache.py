@@ -16,7 +16,7 @@ import os
 from pathlib import Path
 
 KERNEL_MODULES = ("tables", "wing", "hull", "heel", "sail", "waves", "delft", "sailplan", "model", "integrator",
-                  "wind", "divergence", "advance", "observables", "vpp/fast", "fields/grid")
+                  "wind", "divergence", "advance", "observables", "vpp/fast", "fields/grid", "vecmath", "vector")
 """Every module with numba kernels (paths below sail_sim, no suffix): numba's own cache checks only a function's
 file, not the kernels it inlines from other modules, so a change in any of these drops every cached kernel."""
 _HERE = Path(__file__).resolve().parent

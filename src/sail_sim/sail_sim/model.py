@@ -227,15 +227,15 @@ def forces_one(
     cos_r: float, sin_r: float, sheet_lim: float, cos_s: float, sin_s: float,
     wind_e: float, wind_n: float, cur_e: float, cur_n: float,
     wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray, full: bool, out: np.ndarray,
-) -> None:
+) -> tuple[float, float, float, float]:
     """All forces and moments on one boat (body FLU, N and N m) into ``out``.
 
     The controls come as :func:`controls` gives them (trigonometry done once per
-    step). ``out[0:4]`` always receives the totals ``(X, Y, N, K)``; with ``full``
-    the whole breakdown of :data:`FORCE_NAMES` is written. ``wdf`` is
+    step). With ``full`` ``out`` receives the totals ``(X, Y, N, K)`` and the whole breakdown of
+    :data:`FORCE_NAMES`; without, nothing (the totals are returned either way). ``wdf`` is
     :func:`wave_depth_factors`.
     """
-    forces_cs(east, north, math.cos(yaw), math.sin(yaw), u, v, r, heel, math.cos(heel), math.sin(heel), p,
+    return forces_cs(east, north, math.cos(yaw), math.sin(yaw), u, v, r, heel, math.cos(heel), math.sin(heel), p,
               cos_r, sin_r, sheet_lim, cos_s, sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, full, out)
 
 
@@ -245,10 +245,12 @@ def forces_cs(
     p: float, cos_r: float, sin_r: float, sheet_lim: float, cos_s: float, sin_s: float,
     wind_e: float, wind_n: float, cur_e: float, cur_n: float,
     wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray, full: bool, out: np.ndarray,
-) -> None:
+) -> tuple[float, float, float, float]:
     """:func:`forces_one` with the yaw's (``cy, sy``) and the heel's (``c, s``) cosine and sine given.
 
-    For callers that need them too (:func:`deriv_one`): each is computed once per evaluation.
+    For callers that need them too (:func:`deriv_one`): each is computed once per evaluation. Returns
+    the totals ``(X, Y, N, K)``; ``out`` receives them and the breakdown with ``full`` only, so that an
+    evaluation without it writes no memory (what lets a loop over boats vectorise, :mod:`sail_sim.vector`).
     """
     # true wind and current in body axes
     wx = cy * wind_e + sy * wind_n
@@ -303,11 +305,15 @@ def forces_cs(
     c0 = math.cos(ph0) if wave[0] != 0.0 else 1.0
     s0 = math.sin(ph0) if wave[0] != 0.0 else 0.0
     hX, hY, hN, hK, wX, wY, wN = _hull(P, u, v, r, heel, c, p, c0, s0, kx, amp_om * wdf[2], dbx, dby, w_om)
-    out[0] = sX + kX + rX + hX + wX
-    out[1] = sY + kY + rY + hY + wY
-    out[2] = sN + kN + rN + hN + wN
-    out[3] = sK + kK + rK + hK
+    tX = sX + kX + rX + hX + wX
+    tY = sY + kY + rY + hY + wY
+    tN = sN + kN + rN + hN + wN
+    tK = sK + kK + rK + hK
     if full:
+        out[0] = tX
+        out[1] = tY
+        out[2] = tN
+        out[3] = tK
         vals = (sX, sY, sN, sK, kX, kY, kN, kK, rX, rY, rN, rK, hX, hY, hN, hK, wX, wY, wN)
         for j in range(19):
             out[4 + j] = vals[j]
@@ -320,38 +326,42 @@ def forces_cs(
         out[O_SALPHA] = salpha
         out[O_KALPHA] = kalpha
         out[O_RALPHA] = ralpha
+    return tX, tY, tN, tK
+
+
+@njit(cache=True, inline="always")
+def deriv_values(east: float, north: float, yaw: float, u: float, v: float, r: float, heel: float, p: float,
+                 cos_r: float, sin_r: float, sheet_lim: float, cos_s: float, sin_s: float, wind_e: float, wind_n: float,
+                 cur_e: float, cur_n: float, wave: np.ndarray, wdf: np.ndarray, t: float, P: np.ndarray,
+                 fbuf: np.ndarray) -> tuple[float, float, float, float, float, float, float, float]:
+    """State derivative of one boat (layout :data:`STATE_NAMES`) from its state values; writes no memory.
+
+    ``fbuf`` is not written (:func:`forces_cs` without ``full``): any float array. The controls are
+    :func:`controls` of the rudder angle and sheet limit.
+    """
+    cy = math.cos(yaw)
+    sy = math.sin(yaw)
+    X, Y, N, K = forces_cs(east, north, cy, sy, u, v, r, heel, math.cos(heel), math.sin(heel), p, cos_r, sin_r,
+                           sheet_lim, cos_s, sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, False, fbuf)
+    m11 = P[P_M11]
+    m22 = P[P_M22]
+    heel_on = P[P_HEEL] > 0.5
+    return (cy * u - sy * v + cur_e, sy * u + cy * v + cur_n, r, (X + m22 * v * r) / m11, (Y - m11 * u * r) / m22,
+            (N - (m22 - m11) * u * v) / P[P_M33], p if heel_on else 0.0, K / P[P_M44] if heel_on else 0.0)
 
 
 @njit(cache=True, inline="always")
 def deriv_one(x: np.ndarray, cos_r: float, sin_r: float, sheet_lim: float, cos_s: float, sin_s: float,
               wind_e: float, wind_n: float, cur_e: float, cur_n: float, wave: np.ndarray, wdf: np.ndarray,
               t: float, P: np.ndarray, fbuf: np.ndarray, dx: np.ndarray) -> None:
-    """State derivative of one boat into ``dx`` (layout :data:`STATE_NAMES`); ``fbuf`` is scratch (>= 4,).
+    """State derivative of one boat into ``dx`` (layout :data:`STATE_NAMES`): :func:`deriv_values` of ``x``.
 
-    The controls are :func:`controls` of the rudder angle and sheet limit.
+    ``fbuf`` is scratch (>= 4,). The controls are :func:`controls` of the rudder angle and sheet limit.
     """
-    cy = math.cos(x[IYAW])
-    sy = math.sin(x[IYAW])
-    heel = x[IPHI]
-    forces_cs(x[IE], x[IN], cy, sy, x[IU], x[IV], x[IR], heel, math.cos(heel), math.sin(heel), x[IP], cos_r, sin_r,
-              sheet_lim, cos_s, sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, False, fbuf)
-    u = x[IU]
-    v = x[IV]
-    r = x[IR]
-    m11 = P[P_M11]
-    m22 = P[P_M22]
-    dx[IE] = cy * u - sy * v + cur_e
-    dx[IN] = sy * u + cy * v + cur_n
-    dx[IYAW] = r
-    dx[IU] = (fbuf[0] + m22 * v * r) / m11
-    dx[IV] = (fbuf[1] - m11 * u * r) / m22
-    dx[IR] = (fbuf[2] - (m22 - m11) * u * v) / P[P_M33]
-    if P[P_HEEL] > 0.5:
-        dx[IPHI] = x[IP]
-        dx[IP] = fbuf[3] / P[P_M44]
-    else:
-        dx[IPHI] = 0.0
-        dx[IP] = 0.0
+    d = deriv_values(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], cos_r, sin_r, sheet_lim, cos_s,
+                     sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, fbuf)
+    for j in range(NX):
+        dx[j] = d[j]
 
 
 @njit(cache=True)

@@ -115,7 +115,7 @@ class Simulator:
     per event check too)."""
 
     def __init__(self, boat: BoatParams | ModelParams, env: Environment | None = None, n_boats: int = 1,
-                 dt_s: float = 0.05, threads: int = 1) -> None:
+                 dt_s: float = 0.05, threads: int = 1, vector: bool = False) -> None:
         if not (isinstance(n_boats, int) and n_boats >= 1):
             raise SimulatorError(f"n_boats must be an integer >= 1, got {n_boats!r}")
         if not (math.isfinite(dt_s) and 0.0 < dt_s <= 1.0):
@@ -126,8 +126,22 @@ class Simulator:
         self.step_threads = threads if n_boats >= THREADED_MIN_BOATS else 1
         """Threads the batch steps on: :attr:`threads` for batches of at least
         :data:`sail_sim.advance.THREADED_MIN_BOATS` boats (on numba's JIT, so numba is imported), else 1."""
-        kernels: tuple[Callable[..., Any], Callable[..., Any]] = (
-            (rk4_step, rk4_advance) if self.step_threads == 1 else threaded(self.step_threads))
+        if not isinstance(vector, bool):
+            raise SimulatorError(f"vector must be True or False, got {vector!r}")
+        if vector and self.threads > 1:
+            raise SimulatorError(f"vector=True steps the batch on one thread (8 boats an instruction); threads must "
+                                 f"be 1 with it, got {threads!r}")
+        self.vector = vector
+        """Whether the batch steps on the vector kernels (:mod:`sail_sim.vector`: the boats side by side in
+        SIMD registers, several times faster; the RK4 step's force evaluations within rounding of the scalar
+        kernels', not their bits; the environment and the outputs as without)."""
+        kernels: tuple[Callable[..., Any], Callable[..., Any]]
+        if vector:
+            from sail_sim.vector import vectorized
+
+            kernels = vectorized()
+        else:
+            kernels = (rk4_step, rk4_advance) if self.step_threads == 1 else threaded(self.step_threads)
         self._rk4_step, self._rk4_advance = kernels
         self.params = boat if isinstance(boat, ModelParams) else model_params(boat)
         self.boat = self.params.boat
