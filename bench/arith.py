@@ -23,6 +23,7 @@ import math
 import re
 import time
 from collections import Counter
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -34,12 +35,15 @@ CALLS = ("sincos", "sin", "cos", "atan2", "exp", "log", "log10", "tanh", "pow", 
 """The math-library functions counted where the machine code calls them (``movabsq $name``)."""
 
 
-def _stage(x: np.ndarray, cr: float, sr: float, sl: float, cs: float, ss: float, wave: np.ndarray,
-           wdf: np.ndarray, P: np.ndarray, fbuf: np.ndarray, dx: np.ndarray) -> None:
-    deriv_one(x, cr, sr, sl, cs, ss, 1.0, 2.0, 0.1, 0.2, wave, wdf, 0.0, P, fbuf, dx)
+def _stage_of(deriv: Any) -> Any:
+    """A fresh function making one evaluation of ``deriv`` (``deriv_one`` or one of its math variants)."""
+    def stage(x: np.ndarray, cr: float, sr: float, sl: float, cs: float, ss: float, wave: np.ndarray,
+              wdf: np.ndarray, P: np.ndarray, fbuf: np.ndarray, dx: np.ndarray) -> None:
+        deriv(x, cr, sr, sl, cs, ss, 1.0, 2.0, 0.1, 0.2, wave, wdf, 0.0, P, fbuf, dx)
+    return stage
 
 
-def op_counts(P: np.ndarray) -> tuple[int, Counter[str]]:
+def op_counts(P: np.ndarray, deriv: Any = deriv_one) -> tuple[int, Counter[str]]:
     """(basic operations, math calls by name) of one evaluation (:func:`sail_sim.model.deriv_one`).
 
     The basic operations are counted in the LLVM IR, the calls (and ``sqrt`` instructions) in the
@@ -50,7 +54,7 @@ def op_counts(P: np.ndarray) -> tuple[int, Counter[str]]:
     """
     from sail_sim import model as m
 
-    fresh = njit(cache=False)(_stage)  # cached kernels keep no IR to inspect: compile one here
+    fresh = njit(cache=False)(_stage_of(deriv))  # cached kernels keep no IR to inspect: compile one here
     x = np.zeros(m.NX)
     x[m.IU] = 2.0
     fresh(x, 1.0, 0.0, 0.5, 0.9, 0.4, np.zeros(8), np.ones(3), P, np.zeros(m.NF), np.zeros(m.NX))

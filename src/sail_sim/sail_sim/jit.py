@@ -140,8 +140,8 @@ class Kernel:
         In the compilation the kernel's module global ``math`` is ``math_module`` (:mod:`sail_sim.vecmath`),
         and so it is, recursively, in every kernel it calls or inlines, whatever module they are in (each
         gets its own variant ``name``, made here unless made before). ``options`` apply to this kernel
-        only, over its own: make a callee's variant first to give it options. The same source on other math: the vector kernels
-        (:mod:`sail_sim.vector`). JIT only, cached under ``<function>__<name>``.
+        only, over its own: make a callee's variant first to give it options. The same source on other
+        math: the vector kernels (:mod:`sail_sim.vector`). JIT only, cached under ``<function>__<name>``.
         """
         if name not in self._variants:
             import math

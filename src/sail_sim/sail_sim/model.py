@@ -236,7 +236,7 @@ def forces_one(
     :func:`wave_depth_factors`.
     """
     return forces_cs(east, north, math.cos(yaw), math.sin(yaw), u, v, r, heel, math.cos(heel), math.sin(heel), p,
-              cos_r, sin_r, sheet_lim, cos_s, sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, full, out)
+                     cos_r, sin_r, sheet_lim, cos_s, sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, full, out)
 
 
 @njit(cache=True, inline="always")
@@ -356,7 +356,8 @@ def deriv_one(x: np.ndarray, cos_r: float, sin_r: float, sheet_lim: float, cos_s
               t: float, P: np.ndarray, fbuf: np.ndarray, dx: np.ndarray) -> None:
     """State derivative of one boat into ``dx`` (layout :data:`STATE_NAMES`): :func:`deriv_values` of ``x``.
 
-    ``fbuf`` is scratch (>= 4,). The controls are :func:`controls` of the rudder angle and sheet limit.
+    ``fbuf`` is not written (any float array). The controls are :func:`controls` of the rudder angle and
+    sheet limit.
     """
     d = deriv_values(x[IE], x[IN], x[IYAW], x[IU], x[IV], x[IR], x[IPHI], x[IP], cos_r, sin_r, sheet_lim, cos_s,
                      sin_s, wind_e, wind_n, cur_e, cur_n, wave, wdf, t, P, fbuf)
