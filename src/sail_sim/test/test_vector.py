@@ -100,6 +100,11 @@ def test_the_stage_loop_compiles_to_packed_vector_instructions() -> None:
     calls = set(re.findall(r"movabsq\s+\$(sin|cos|sincos|atan2|exp|log|log10|pow|tanh)\b", asm))
     assert not calls, f"math-library calls left in the stage: {sorted(calls)}"
     assert len(packed) > 200, f"only {len(packed)} packed double instructions: the loop did not vectorise"
+    # and the stage a vector Simulator steps with was made with these very options (numba's cache keeps
+    # no machine code to inspect): a variant made first without them would stay scalar
+    used = vector._stage._variants[vector.VECTOR]  # type: ignore[attr-defined]
+    assert used.targetoptions["_nrt"] is False and used.targetoptions["error_model"] == "numpy"
+    assert used._compiler.pipeline_class.__name__ == "NoAliasCompiler"
 
 
 @pytest.mark.parametrize("vec, threads, match", [
