@@ -72,6 +72,19 @@ def time_steps(sim: object, n_boats: int, seconds: float) -> tuple[float, float]
             return dt / k, (time.process_time() - c0) / k
 
 
+def batch_advance(sim: object, rudder: np.ndarray, sheet: np.ndarray, seconds: float) -> tuple[float, float, float]:
+    """(first call s, wall s, CPU s per step) of ``sim.advance(20, ...)`` from the bench's start, for ``seconds``."""
+    n = len(rudder)
+    sim.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)  # type: ignore[attr-defined]
+    t1 = time.perf_counter()
+    sim.advance(2, rudder, sheet)  # type: ignore[attr-defined]
+    first_s = time.perf_counter() - t1
+    k, c0, t0 = 0, time.process_time(), time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        k += sim.advance(20, rudder, sheet)  # type: ignore[attr-defined]
+    return first_s, (time.perf_counter() - t0) / k, (time.process_time() - c0) / k
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--boats", type=int, default=1000)
@@ -149,14 +162,7 @@ def main() -> int:
     adv_wall = (time.perf_counter() - t0) / k
     # the vector kernels (sail_sim.vector): the same boats side by side in SIMD registers, one thread
     vec = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=n, dt_s=0.05, vector=True)
-    vec.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)
-    t1 = time.perf_counter()
-    vec.advance(2, rud, she)
-    first_s = time.perf_counter() - t1
-    k, c0, t0 = 0, time.process_time(), time.perf_counter()
-    while time.perf_counter() - t0 < args.seconds:
-        k += vec.advance(20, rud, she)
-    v_wall, v_cpu = (time.perf_counter() - t0) / k, (time.process_time() - c0) / k
+    first_s, v_wall, v_cpu = batch_advance(vec, rud, she, args.seconds)
     print(f"  {n} boats, vector kernels: {n / v_wall:10.3g} boat-steps/s wall, {n / v_cpu:.3g} CPU, one thread "
           f"(Simulator(vector=True).advance, 20 steps a call, all forces; {adv_cpu / v_cpu:.2f}x the scalar kernel's "
           f"CPU speed; goal >= {GOAL_BOAT_STEPS:.0e}: ratio {n / v_cpu / GOAL_BOAT_STEPS:.2f}, "
@@ -165,14 +171,7 @@ def main() -> int:
     threads = max_threads()  # numba's limit: the CPUs this process may use, or NUMBA_NUM_THREADS
     if threads > 1:  # the same batch on every core (Simulator(threads=...), numba's parallel=True; same bits)
         par = Simulator(boat, environment_from_config(ALL_FORCES, seed=1), n_boats=n, dt_s=0.05, threads=threads)
-        par.reset(yaw_enu_rad=np.linspace(-np.pi, np.pi, n, endpoint=False), u_mps=2.0)
-        t1 = time.perf_counter()
-        par.advance(2, rud, she)
-        first_s = time.perf_counter() - t1
-        k, c0, t0 = 0, time.process_time(), time.perf_counter()
-        while time.perf_counter() - t0 < args.seconds:
-            k += par.advance(20, rud, she)
-        p_wall, p_cpu = (time.perf_counter() - t0) / k, (time.process_time() - c0) / k
+        first_s, p_wall, p_cpu = batch_advance(par, rud, she, args.seconds)
         print(f"  {n} boats on {threads} threads: {n / p_wall:10.3g} boat-steps/s wall ({adv_wall / p_wall:.2f}x "
               f"the 1 thread's wall), {n / p_cpu:.3g} per CPU second (Simulator(threads={threads}).advance; "
               f"goal ratio {n / p_wall / GOAL_BOAT_STEPS:.2f} in wall time; first call {first_s:.1f} s: numba "

@@ -14,40 +14,31 @@ from numba import njit
 
 from sail_sim import vecmath as vm
 
-FUNCS = ("sin", "cos", "atan2", "log", "log10", "exp", "tanh", "pow", "cosh", "sinh")
+ONE_ARG = ("sin", "cos", "log", "log10", "exp", "tanh", "cosh", "sinh")
 
 
-@njit(error_model="numpy", cache=False)
-def _apply(k: int, xs: np.ndarray, ys: np.ndarray, out: np.ndarray) -> None:
-    for i in range(xs.shape[0]):
-        x = xs[i]
-        y = ys[i]
-        if k == 0:
-            out[i] = vm.sin(x)
-        elif k == 1:
-            out[i] = vm.cos(x)
-        elif k == 2:
-            out[i] = vm.atan2(y, x)
-        elif k == 3:
-            out[i] = vm.log(x)
-        elif k == 4:
-            out[i] = vm.log10(x)
-        elif k == 5:
-            out[i] = vm.exp(x)
-        elif k == 6:
-            out[i] = vm.tanh(x)
-        elif k == 7:
-            out[i] = vm.pow(x, y)
-        elif k == 8:
-            out[i] = vm.cosh(x)
-        else:
-            out[i] = vm.sinh(x)
+def _loop(f: object, two: bool) -> object:
+    """A compiled loop applying ``f`` (one vecmath function, inlined) to arrays, as the vector kernels do."""
+    if two:
+        def run2(xs: np.ndarray, ys: np.ndarray, out: np.ndarray) -> None:
+            for i in range(xs.shape[0]):
+                out[i] = f(xs[i], ys[i])  # type: ignore[operator]
+        return njit(error_model="numpy", cache=False)(run2)
+
+    def run1(xs: np.ndarray, ys: np.ndarray, out: np.ndarray) -> None:
+        for i in range(xs.shape[0]):
+            out[i] = f(xs[i])  # type: ignore[operator]
+    return njit(error_model="numpy", cache=False)(run1)
 
 
-def vec(name: str, xs: np.ndarray, ys: np.ndarray | None = None) -> np.ndarray:
-    xs = np.asarray(xs, dtype=float)
-    out = np.empty_like(xs)
-    _apply(FUNCS.index(name), xs, xs if ys is None else np.asarray(ys, dtype=float), out)
+_LOOPS = {name: _loop(getattr(vm, name), name not in ONE_ARG) for name in (*ONE_ARG, "atan2", "pow")}
+
+
+def vec(name: str, xs: np.ndarray | list[float], ys: np.ndarray | list[float] | None = None) -> np.ndarray:
+    """``vm.<name>`` over arrays: ``atan2(xs, ys)`` is atan2(y=xs, x=ys), as the C function's order."""
+    a = np.asarray(xs, dtype=float)
+    out = np.empty_like(a)
+    _LOOPS[name](a, a if ys is None else np.asarray(ys, dtype=float), out)  # type: ignore[operator]
     return out
 
 
@@ -73,14 +64,14 @@ def test_sine_and_cosine_within_2_ulp(name: str, lo: float, hi: float) -> None:
 def test_atan2_within_4_ulp_in_every_quadrant() -> None:
     ys, xs = RNG.normal(size=N), RNG.normal(size=N)
     ref = np.array([math.atan2(y, x) for y, x in zip(ys, xs, strict=True)])
-    assert ulps(vec("atan2", xs, ys), ref) <= 4.0
+    assert ulps(vec("atan2", ys, xs), ref) <= 4.0
 
 
 def test_atan2_signs_and_axes() -> None:
     xs = [1.0, -1.0, 1.0, -1.0, 0.0, 0.0, 2.0, -2.0, 1e-300]
     ys = [0.0, 0.0, -0.0, -0.0, 3.0, -3.0, 2.0, -2.0, 1.0]
     ref = [math.atan2(y, x) for y, x in zip(ys, xs, strict=True)]
-    got = vec("atan2", xs, ys)
+    got = vec("atan2", ys, xs)
     assert np.allclose(got, ref, rtol=4e-16, atol=0.0)
     assert list(np.signbit(got)) == [math.copysign(1.0, r) < 0 for r in ref]
 
