@@ -4,20 +4,20 @@ numba compiles ``math.sin`` and its kin to calls of the C library, one value at 
 llvmlite's LLVM has no vector math library (no SVML), so a loop over boats that makes such calls
 stays scalar. The functions here are plain floating-point arithmetic with selects instead of
 branches, and LLVM turns a loop over boats calling them into AVX-512/AVX2 code (8 or 4 boats an
-instruction). Used as a stand-in for the :mod:`math` module (:func:`sail_sim.jit.math_variant`),
+instruction). Used as a stand-in for the :mod:`math` module (:meth:`sail_sim.jit.Kernel.math_variant`),
 so it has the names the kernels use: the constants and ``floor``/``fabs``/... pass through.
 
 Algorithms: fdlibm's (Sun Microsystems, 1993), whose minimax coefficients they use, without its
 table lookups and special-case branches:
-- ``sin``/``cos``: Cody-Waite reduction by ``pi/2`` (``|x| < 2^20 pi/2``, about 1.6e6 rad: every
-  angle the model takes, a wave phase after 10 days included), then the kernel polynomials on
-  ``[-pi/4, pi/4]``;
+- ``sin``/``cos``: Cody-Waite reduction by ``pi/2``, its products exact for ``|x| < 2^20 pi/2`` (about
+  1.6e6 rad: every angle the model takes, a wave phase after 10 days included), then the kernel
+  polynomials on ``[-pi/4, pi/4]``;
 - ``atan2``: reduction to ``[0, tan(pi/8)]`` and the ``atan`` polynomial;
 - ``log``: the exponent and mantissa from the bits, fdlibm's ``log`` polynomial on
   ``[sqrt(1/2), sqrt(2)]``; ``log10 = log / ln(10)``;
 - ``exp``: reduction by ``ln 2``, the Remez polynomial, scaling by ``2^k`` through the bits
   (``|x| <= 708``: the result saturates to 0 or ``inf`` outside);
-- ``tanh`` from ``exp`` (``1 - 2 / (exp(2|x|) + 1)``, signed; absolute error below 2e-16), ``cosh``
+- ``tanh`` from ``exp`` (``1 - 2 / (exp(2|x|) + 1)``, signed; absolute error about 2e-16), ``cosh``
   and ``sinh`` from ``exp`` (``sinh`` by its Taylor polynomial below 0.5);
 - ``pow(x, y) = exp(y log x)`` for ``x >= 0``.
 
