@@ -37,7 +37,7 @@ from numba import njit
 from numba.core import types
 from numba.extending import intrinsic
 
-plain_njit = njit(inline="always", error_model="numpy")
+_inline = njit(inline="always", error_model="numpy")
 """numba's own decorator (not :func:`sail_sim.jit.njit`: no ahead-of-time export), inlined into its callers."""
 
 pi = _m.pi
@@ -91,7 +91,7 @@ _from_bits: Any = _bitcast(types.int64, types.float64)
 """The float64 whose IEEE-754 bits are an int64."""
 
 
-@plain_njit
+@_inline
 def _sin_kernel(r: float) -> float:
     """sin(r), ``|r| <= pi/4`` (fdlibm ``__kernel_sin`` coefficients)."""
     z = r * r
@@ -100,7 +100,7 @@ def _sin_kernel(r: float) -> float:
             -2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))))
 
 
-@plain_njit
+@_inline
 def _cos_kernel(r: float) -> float:
     """cos(r), ``|r| <= pi/4`` (fdlibm ``__kernel_cos`` coefficients, its ``1 - z/2`` split)."""
     z = r * r
@@ -112,14 +112,14 @@ def _cos_kernel(r: float) -> float:
     return w + (((1.0 - w) - hz) + p)
 
 
-@plain_njit
+@_inline
 def _quadrant(x: float) -> tuple[float, float]:
     """``(r, k)`` with ``x = k pi/2 + r``, ``|r| <= pi/4`` (k a whole float)."""
     k = _m.floor(x * (2.0 / _m.pi) + 0.5)
     return (x - k * _PIO2_HI) - k * _PIO2_LO, k
 
 
-@plain_njit
+@_inline
 def _sin_q(r: float, k: float) -> float:
     """sin(k pi/2 + r) from the reduced argument, by selects on k mod 4."""
     half = 0.5 * k
@@ -130,21 +130,21 @@ def _sin_q(r: float, k: float) -> float:
     return -v if negate else v
 
 
-@plain_njit
+@_inline
 def sin(x: float) -> float:
     """sin(x), rad."""
     r, k = _quadrant(x)
     return _sin_q(r, k)
 
 
-@plain_njit
+@_inline
 def cos(x: float) -> float:
     """cos(x), rad: sin of the same reduced argument one quadrant on (no rounding of ``x + pi/2``)."""
     r, k = _quadrant(x)
     return _sin_q(r, k + 1.0)
 
 
-@plain_njit
+@_inline
 def _atan_kernel(t: float) -> float:
     """atan(t), ``|t| <= 7/16`` (fdlibm's polynomial)."""
     z = t * t
@@ -156,7 +156,7 @@ def _atan_kernel(t: float) -> float:
     return t - t * (s1 + s2)
 
 
-@plain_njit
+@_inline
 def atan2(y: float, x: float) -> float:
     """atan2(y, x) in [-pi, pi], rad (``atan2(0, 0) = 0``, ``atan2(0, -x) = pi``)."""
     ax = abs(x)
@@ -172,7 +172,7 @@ def atan2(y: float, x: float) -> float:
     return -a if y < 0.0 or (y == 0.0 and _bits(y) < 0) else a
 
 
-@plain_njit
+@_inline
 def log(x: float) -> float:
     """Natural logarithm (NaN below 0, -inf at 0; normal numbers: subnormals are taken as 0)."""
     b = _bits(x)
@@ -195,13 +195,13 @@ def log(x: float) -> float:
     return x if x != x else v  # NaN in, NaN out
 
 
-@plain_njit
+@_inline
 def log10(x: float) -> float:
     """Base-10 logarithm."""
     return log(x) * _INV_LN10
 
 
-@plain_njit
+@_inline
 def exp(x: float) -> float:
     """e^x (0 below -708.39, inf above 709.78)."""
     xc = min(max(x, _EXP_MIN), _EXP_MAX)
@@ -222,22 +222,22 @@ def exp(x: float) -> float:
     return x if x != x else v  # NaN in, NaN out
 
 
-@plain_njit
+@_inline
 def tanh(x: float) -> float:
-    """Hyperbolic tangent (absolute error below 2e-16; relative error grows as x -> 0)."""
+    """Hyperbolic tangent (absolute error about 2e-16, at most 4e-16; relative error grows as x -> 0)."""
     ax = min(abs(x), 40.0)
     v = 1.0 - 2.0 / (exp(2.0 * ax) + 1.0)
     return -v if x < 0.0 else v
 
 
-@plain_njit
+@_inline
 def cosh(x: float) -> float:
     """Hyperbolic cosine."""
     ex = exp(min(abs(x), 710.0))
     return 0.5 * ex + 0.5 / ex
 
 
-@plain_njit
+@_inline
 def sinh(x: float) -> float:
     """Hyperbolic sine (a Taylor polynomial below 0.5 in magnitude, where ``(e^x - e^-x) / 2`` cancels)."""
     ax = abs(x)
@@ -250,7 +250,7 @@ def sinh(x: float) -> float:
     return -v if x < 0.0 else v
 
 
-@plain_njit
+@_inline
 def pow(x: float, y: float) -> float:
     """``x ** y`` for ``x >= 0`` (``0 ** y`` is 0 for ``y > 0``, 1 for ``y == 0``); NaN for ``x < 0``."""
     v = exp(y * log(x))
@@ -258,7 +258,7 @@ def pow(x: float, y: float) -> float:
     return _m.nan if x < 0.0 else v
 
 
-@plain_njit
+@_inline
 def sqrt(x: float) -> float:
     """The processor's square root (an instruction, vectorised as it is)."""
     return _m.sqrt(x)
