@@ -92,3 +92,10 @@ def pid_after(delay_s: float) -> int:
 
     time.sleep(delay_s)
     return os.getpid()
+
+
+def die(_: object) -> None:
+    """Kill the worker process that runs it, without a Python error (for executor tests)."""
+    import os
+
+    os._exit(3)

@@ -149,3 +149,17 @@ def test_a_second_batch_reuses_the_live_workers() -> None:
     assert not third & first  # after shutdown_pools, fresh processes
     shutdown_pools()
 
+
+
+def test_a_round_on_a_pool_broken_before_it_is_submitted_reruns_each_run() -> None:
+    """A worker of the live pool can die while a round is still being submitted (its first run crashed at
+    once): ``submit`` then raises. Made certain here by breaking the pool first; every run must still run."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    from sail_bringup.sweep.executors import run_local, shutdown_pools, worker_pool
+
+    shutdown_pools()
+    assert isinstance(worker_pool(2).submit(sweep_fakes.die, None).exception(), BrokenProcessPool)
+    got = sorted(run_local(sweep_fakes.pid_after, [0.0] * 3, jobs=2))
+    assert [(i, err) for i, _, err in got] == [(0, None), (1, None), (2, None)]
+    shutdown_pools()

@@ -96,7 +96,12 @@ def _pool_round(fn: Callable[[Any], Any], pending: dict[int, Any], jobs: int, ke
     broken: list[int] = []
     finished = False
     try:
-        futures = {pool.submit(fn, p): i for i, p in pending.items()}
+        futures: dict[cf.Future[Any], int] = {}
+        for i, p in pending.items():
+            try:
+                futures[pool.submit(fn, p)] = i
+            except BrokenProcessPool:  # a worker died before the round was all submitted: these are lost too
+                broken.append(i)
         for fut in cf.as_completed(futures):
             exc = fut.exception()
             if isinstance(exc, BrokenProcessPool):
